@@ -36,6 +36,7 @@ class _Progress:
     def __call__(self, stage: str, done: int, total: int) -> None:
         label = {
             "search": "global search (generations)",
+            "restart": "global search again, other seeds (generations)",
             "polish": "least squares",
             "refine": "local search (generations)",
             "region": "confidence region (draws)",

@@ -3,7 +3,7 @@
 from .case import PARAMETERS, Case, Unknown, case_from_dict, load_case
 from .errors import CaseError
 from .evidence import Evidence
-from .fit import Fit, fit, refine, refit, residuals
+from .fit import REPRODUCED, Fit, fit, refine, refit, reproduced, residuals
 from .forward import scenario_for, simulate_candidate
 from .reconstruct import Reconstruction, reconstruct
 from .region import Region, monte_carlo
@@ -12,6 +12,7 @@ from .report import FORMAT, SCHEMA_VERSION, build_report, dumps, report_schema, 
 __all__ = [
     "FORMAT",
     "PARAMETERS",
+    "REPRODUCED",
     "SCHEMA_VERSION",
     "Case",
     "CaseError",
@@ -30,6 +31,7 @@ __all__ = [
     "refine",
     "refit",
     "report_schema",
+    "reproduced",
     "residuals",
     "scenario_for",
     "simulate_candidate",

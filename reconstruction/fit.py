@@ -16,7 +16,7 @@ from .evidence import residual_vector
 from .forward import simulate_candidate
 from .parallel import ordered_map
 
-__all__ = ["Fit", "fit", "refine", "refit", "residuals"]
+__all__ = ["REPRODUCED", "Fit", "fit", "refine", "refit", "reproduced", "residuals"]
 
 Progress = Callable[[str, int, int], None]
 """``progress(stage, done, total)``: told as the search goes (the CLI draws it)."""
@@ -33,6 +33,16 @@ REFINE_GENERATIONS = 12
 
 REFINE_POLISHES = 3
 """How many of the local search's best members are polished by least squares."""
+
+BASINS = 4
+"""How many distinct basins of the global search's evaluations are polished (the best first)."""
+
+RESTARTS = 2
+"""Further global searches (other seeds, twice the population) while the fit does not reproduce
+the evidence (``reproduced``)."""
+
+REPRODUCED = 3.0
+"""The evidence counts as reproduced when every residual is within this many sigmas."""
 
 
 def residuals(
@@ -54,6 +64,11 @@ class Fit:
     cost: float
     residuals: tuple[float, ...]
     evaluations: int
+
+
+def reproduced(best: Fit) -> bool:
+    """Whether every normalised residual of ``best`` is within ``REPRODUCED`` sigmas."""
+    return all(abs(r) <= REPRODUCED for r in best.residuals)
 
 
 def _bounds(case: Case) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
@@ -119,42 +134,103 @@ def fit(
     executor: Any = None,
     workers: int = 1,
     local: bool = True,
+    restarts: int = RESTARTS,
 ) -> Fit:
     """The unknowns that best reproduce the evidence.
 
     A differential-evolution search over the bounds (Sobol start, seeded by ``case.seed``,
-    on the summed squared residuals) finds the basin; ``refit`` polishes it; ``refine``
-    searches the box around it for a lower tooth of the cost's comb. Evidence that no
-    candidate reproduces still ends here: the fit with the smallest cost is returned.
+    on the summed squared residuals) finds the basins; ``refit`` polishes the best candidate
+    of each of the ``BASINS`` lowest distinct ones (``_basins``); ``refine`` searches the box
+    around the lowest polished fit for a lower tooth of the cost's comb. While that fit does
+    not reproduce the evidence (``reproduced``), up to ``restarts`` further global searches
+    run (seeds ``case.seed + 1, …``, twice the population), each polished and refined the
+    same way, and the lowest cost of all is returned. Evidence that no candidate reproduces
+    still ends here: the fit with the smallest cost is returned.
 
     Args:
         case: the case.
-        progress: told after each generation and when the polish ends.
-        popsize: population per unknown of the global search.
-        maxiter: most generations of the global search.
+        progress: told after each generation (stages ``"search"``, ``"restart"``,
+            ``"refine"``) and when each polish ends.
+        popsize: population per unknown of the first global search.
+        maxiter: most generations of each global search.
         executor: a ``sweeps.executors`` executor for the generations' candidates
             (``None``: this process); the result does not depend on it.
         workers: how many chunks a generation is split into on ``executor``.
         local: run the local search (``refine``); ``False`` gives the fit as it was before
             that stage existed (benchmarks compare the two).
+        restarts: most further global searches while the evidence is not reproduced.
     """
     lo, hi = _bounds(case)
-    result, spent = _evolve(case, lo, hi, "search", progress, popsize, maxiter, executor, workers)
-    polished = refit(case, result.x)
-    if progress is not None:
-        progress("polish", 1, 1)
-    best = (
-        polished
-        if polished.cost <= 0.5 * result.fun
-        else Fit(
-            tuple(float(v) for v in result.x),
-            0.5 * float(result.fun),
-            tuple(float(v) for v in residuals(case, result.x)),
-            0,
+    best: Fit | None = None
+    runs = 0
+    for attempt in range(1 + restarts):
+        told = (
+            progress
+            if attempt == 0 or progress is None
+            else _offset(progress, attempt - 1, maxiter)
         )
-    )
-    best = attrs.evolve(best, evaluations=spent + polished.evaluations)
-    return refine(case, best, progress, executor=executor, workers=workers) if local else best
+        result, spent, seen = _evolve(
+            case,
+            lo,
+            hi,
+            "search" if attempt == 0 else "restart",
+            told,
+            popsize * (2 if attempt else 1),
+            maxiter,
+            executor,
+            workers,
+            seed=case.seed + attempt,
+        )
+        starts = _basins(seen, lo, hi, BASINS)
+        polished: list[Fit] = ordered_map(executor, functools.partial(refit, case), starts, workers)
+        if progress is not None:
+            progress("polish", 1, 1)
+        runs += spent + sum(p.evaluations for p in polished)
+        found = min(polished, key=lambda p: p.cost)  # the first of equal costs: a stable choice
+        if found.cost > 0.5 * result.fun:  # the polish never should, but keep the better
+            r = residuals(case, result.x)
+            found = Fit(tuple(float(v) for v in result.x), 0.5 * float(r @ r), tuple(r), 0)
+        found = attrs.evolve(found, evaluations=0)
+        if local:
+            found = refine(case, found, progress, executor=executor, workers=workers)
+        runs += found.evaluations
+        if best is None or found.cost < best.cost:
+            best = found
+        if reproduced(best):
+            break
+    assert best is not None
+    return attrs.evolve(best, evaluations=runs)
+
+
+def _offset(progress: Progress, done: int, maxiter: int) -> Progress:
+    """``progress`` for the ``done + 1``-th restart: its generations counted after the earlier ones."""
+
+    def told(stage: str, generation: int, total: int) -> None:
+        progress(stage, done * maxiter + generation, RESTARTS * maxiter)
+
+    return told
+
+
+def _basins(
+    seen: list[tuple[tuple[float, ...], float]], lo: Any, hi: Any, count: int
+) -> list[tuple[float, ...]]:
+    """The best candidate of each of the ``count`` lowest distinct basins among ``seen``.
+
+    Candidates are taken in order of cost (the first of equal costs), each kept if it lies
+    more than ``REFINE_WIDTH`` of the bounds (in every unknown's own scale, max-norm) from
+    every one kept before: the lowest is always first. A comb-shaped cost (secondary
+    impacts) has its true basin among the global search's good candidates more often than
+    at its single best one (round trip case 81: the fourth).
+    """
+    scale = np.asarray(hi, dtype=float) - np.asarray(lo, dtype=float)
+    kept: list[npt.NDArray[np.float64]] = []
+    for x, _ in sorted(seen, key=lambda p: p[1]):
+        point = np.asarray(x, dtype=float)
+        if all(np.max(np.abs(point - k) / scale) > REFINE_WIDTH for k in kept):
+            kept.append(point)
+            if len(kept) == count:
+                break
+    return [tuple(float(v) for v in k) for k in kept]
 
 
 def _evolve(
@@ -168,20 +244,23 @@ def _evolve(
     executor: Any,
     workers: int,
     x0: Any = None,
-) -> tuple[Any, int]:
+    seed: int | None = None,
+) -> tuple[Any, int, list[tuple[tuple[float, ...], float]]]:
     """A seeded differential evolution over ``[lo, hi]`` (Sobol start, optionally with ``x0``).
 
     Each generation's candidates are evaluated in order on ``executor`` (the result does
     not depend on it) and ``progress`` is told ``(stage, generation, maxiter)``. Returns
-    scipy's result and the number of simulator runs it took.
+    scipy's result, the number of simulator runs it took and every candidate it evaluated
+    with its cost. ``seed``: ``case.seed`` if ``None``.
     """
-    count = [0]
+    seen: list[tuple[tuple[float, ...], float]] = []
     generation = [0]
 
     def evaluate(fn: Callable[[Any], float], xs: Any) -> list[float]:
-        xs = list(xs)
-        count[0] += len(xs)
-        return ordered_map(executor, fn, xs, workers)
+        xs = [tuple(float(v) for v in x) for x in xs]
+        costs: list[float] = ordered_map(executor, fn, xs, workers)
+        seen.extend(zip(xs, costs, strict=True))
+        return costs
 
     def told(*_: object) -> bool:
         generation[0] += 1
@@ -192,7 +271,7 @@ def _evolve(
     result = differential_evolution(
         functools.partial(_cost, case),
         list(zip(lo, hi, strict=True)),
-        seed=case.seed,
+        seed=case.seed if seed is None else seed,
         popsize=popsize,
         maxiter=maxiter,
         init="sobol",
@@ -203,7 +282,7 @@ def _evolve(
         workers=evaluate,
         updating="deferred",
     )
-    return result, count[0]
+    return result, len(seen), seen
 
 
 def refine(
@@ -239,7 +318,7 @@ def refine(
     x0 = np.asarray(best.x, dtype=float)
     half = REFINE_WIDTH * (hi - lo)
     box_lo, box_hi = np.maximum(x0 - half, lo), np.minimum(x0 + half, hi)
-    result, spent = _evolve(
+    result, spent, _ = _evolve(
         case, box_lo, box_hi, "refine", progress, popsize, maxiter, executor, workers, x0
     )
     order = np.argsort(result.population_energies, kind="stable")

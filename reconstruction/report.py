@@ -15,7 +15,7 @@ from maps import Code, MapError
 from .case import Case
 from .errors import CaseError
 from .evidence import residual_rows
-from .fit import Fit
+from .fit import REPRODUCED, Fit
 from .region import Region
 
 __all__ = [
@@ -31,8 +31,6 @@ __all__ = [
 
 FORMAT = "devs-crash-reconstruction"
 SCHEMA_VERSION = 2
-REPRODUCED = 3.0
-"""The evidence counts as reproduced when every residual is within this many sigmas."""
 
 G = 9.80665
 """Standard gravity (m/s²)."""

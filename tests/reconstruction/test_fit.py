@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pytest
 from recon_cases import DEMO_CASE
@@ -80,3 +82,28 @@ def test_local_search_leaves_a_wrong_tooth() -> None:
     assert new.cost <= old.cost
     assert new.x[0] == pytest.approx(truth[0], abs=1.0)
     assert new.x[2] == pytest.approx(truth[2], abs=1.0)
+
+
+def _round_trip_case(k: int) -> tuple[Any, list[float]]:
+    """Noise-free case ``k`` of ``python -m benchmarks.reconstruct roundtrip`` (seed 0)."""
+    rng = np.random.default_rng([0, k])
+    a, b = PAIRS[int(rng.integers(len(PAIRS)))]
+    car_a, car_b = (CARS[int(i)] for i in rng.integers(len(CARS), size=2))
+    truth = [float(rng.uniform(20, 100)), float(rng.uniform(-4, 4)), float(rng.uniform(20, 100))]
+    probe = _case(a, b, car_a, car_b, None, 0.3)
+    run = simulate_candidate(probe, probe.values(truth))
+    return _case(a, b, car_a, car_b, run["rest"], 0.05), truth
+
+
+def test_distinct_basins_polished_find_the_true_tooth() -> None:
+    """Round-trip case 81: the true basin is the global search's fourth distinct one.
+
+    Before the polish of several basins, the fit stopped at (40.44, −2.56, 77.44), cost 3.38,
+    1.5 and 3.5 km/h off (the 200-case round trip of 2026-12-24, recorded in
+    docs/guides/reconstruction.md), and the local search around it did not leave that tooth.
+    The truth is the forward run's own speeds, which reproduce the rest positions exactly.
+    """
+    case, truth = _round_trip_case(81)
+    best = fit(case)
+    assert best.x[0] == pytest.approx(truth[0], abs=1.0)
+    assert best.x[2] == pytest.approx(truth[2], abs=1.0)
