@@ -88,7 +88,8 @@ class Drive:
         s = self.s0 + self.v0 * tau + 0.5 * self.a * tau * tau
         if math.isfinite(tl):
             s_lim, v_end, _ = self.kinematics(tl)
-            s = np.where(t < tl, s, s_lim + v_end * (t - tl))
+            with np.errstate(over="ignore", invalid="ignore"):  # the branch np.where drops
+                s = np.where(t < tl, s, s_lim + v_end * (t - tl))
         return s
 
     def legs(self) -> tuple[list[float], list[tuple[float, float]], list[tuple[float, float]]]:
