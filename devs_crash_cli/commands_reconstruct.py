@@ -39,6 +39,7 @@ class _Progress:
             "restart": "global search again, other seeds (generations)",
             "polish": "least squares",
             "refine": "local search (generations)",
+            "zoom": "local search, narrower (generations)",
             "region": "confidence region (draws)",
         }[stage]
         if self.bar is not None:

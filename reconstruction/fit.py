@@ -28,6 +28,13 @@ REFINE_WIDTH = 0.1
 """Half-width of the local search's box around the polished fit, as a fraction of each
 unknown's bounds (±9.5 km/h on a 15–110 km/h speed range)."""
 
+ZOOM_WIDTH = 0.02
+"""Half-width of the second, narrower local search (±1.9 km/h on a 15–110 km/h range), run
+unless the fit is already exact (``EXACT``)."""
+
+EXACT = 1e-9
+"""A cost at or below this reproduces the evidence to rounding: no narrower search."""
+
 REFINE_GENERATIONS = 12
 """Generations of the local search (differential evolution in that box)."""
 
@@ -141,7 +148,8 @@ def fit(
     A differential-evolution search over the bounds (Sobol start, seeded by ``case.seed``,
     on the summed squared residuals) finds the basins; ``refit`` polishes the best candidate
     of each of the ``BASINS`` lowest distinct ones (``_basins``); ``refine`` searches the box
-    around the lowest polished fit for a lower tooth of the cost's comb. While that fit does
+    around the lowest polished fit for a lower tooth of the cost's comb, then (unless the fit
+    is exact, ``EXACT``) a box five times narrower (``ZOOM_WIDTH``). While that fit does
     not reproduce the evidence (``reproduced``), up to ``restarts`` further global searches
     run (seeds ``case.seed + 1, …``, twice the population), each polished and refined the
     same way, and the lowest cost of all is returned. Evidence that no candidate reproduces
@@ -193,6 +201,10 @@ def fit(
         found = attrs.evolve(found, evaluations=0)
         if local:
             found = refine(case, found, progress, executor=executor, workers=workers)
+            if found.cost > EXACT:
+                found = refine(
+                    case, found, progress, executor=executor, workers=workers, width=ZOOM_WIDTH
+                )
         runs += found.evaluations
         if best is None or found.cost < best.cost:
             best = found
@@ -293,6 +305,7 @@ def refine(
     maxiter: int = REFINE_GENERATIONS,
     executor: Any = None,
     workers: int = 1,
+    width: float = REFINE_WIDTH,
 ) -> Fit:
     """A local search around a polished fit: the tooth of the comb next to it may be lower.
 
@@ -300,7 +313,7 @@ def refine(
     apart (docs/guides/reconstruction.md); a least-squares polish stops in the tooth it
     starts in, and the global search, spread over the whole bounds, samples the teeth
     near its best too sparsely to tell them apart. This runs a second differential
-    evolution in the box ``best ± REFINE_WIDTH`` of the bounds (Sobol start that includes
+    evolution in the box ``best ± width`` of the bounds (Sobol start that includes
     ``best``, seeded by ``case.seed``), polishes its ``REFINE_POLISHES`` best members by
     least squares (in parallel on ``executor``) and returns the lowest cost found, ``best``
     itself if nothing is lower. It depends on ``best.x`` only, not on how it was found.
@@ -308,18 +321,29 @@ def refine(
     Args:
         case: the case.
         best: the fit to refine (its ``evaluations`` are carried over).
-        progress: told after each generation (stage ``"refine"``) and when the polishes end.
+        progress: told after each generation (stage ``"refine"``, ``"zoom"`` for a
+            narrower ``width``) and when the polishes end.
         popsize: population per unknown.
         maxiter: most generations.
         executor: a ``sweeps.executors`` executor (``None``: this process).
         workers: chunks a generation is split into on ``executor``.
+        width: the box's half-width, a fraction of each unknown's bounds.
     """
     lo, hi = _bounds(case)
     x0 = np.asarray(best.x, dtype=float)
-    half = REFINE_WIDTH * (hi - lo)
+    half = width * (hi - lo)
     box_lo, box_hi = np.maximum(x0 - half, lo), np.minimum(x0 + half, hi)
     result, spent, _ = _evolve(
-        case, box_lo, box_hi, "refine", progress, popsize, maxiter, executor, workers, x0
+        case,
+        box_lo,
+        box_hi,
+        "refine" if width == REFINE_WIDTH else "zoom",
+        progress,
+        popsize,
+        maxiter,
+        executor,
+        workers,
+        x0,
     )
     order = np.argsort(result.population_energies, kind="stable")
     starts = [tuple(float(v) for v in result.population[i]) for i in order[:REFINE_POLISHES]]

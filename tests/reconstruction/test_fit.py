@@ -107,3 +107,26 @@ def test_distinct_basins_polished_find_the_true_tooth() -> None:
     best = fit(case)
     assert best.x[0] == pytest.approx(truth[0], abs=1.0)
     assert best.x[2] == pytest.approx(truth[2], abs=1.0)
+
+
+def test_narrower_local_search_finds_the_tooth_next_door() -> None:
+    """Round-trip case 142: the ±10 % local search left a tooth 1.35 km/h off; ±2 % finds it.
+
+    The fit with the distinct basins and the ±10 % local search (the 200-case round trip of
+    the evening of 2026-12-24) stopped at (62.48, −0.742, 70.83), cost 1.87: the evidence
+    reproduced within 1 sigma, so no restart, and 1.35 km/h from the truth (63.83, the
+    forward run's own speed, which reproduces the rest positions exactly). ``refine`` with
+    ``ZOOM_WIDTH`` from there, the step ``fit`` now takes, recovers both speeds.
+    """
+    from reconstruction import Fit, refine, residuals
+    from reconstruction.fit import ZOOM_WIDTH
+
+    case, truth = _round_trip_case(142)
+    start = (62.482148171116116, -0.7415010172767806, 70.83429330990604)
+    r = residuals(case, start)
+    old = Fit(start, 0.5 * float(r @ r), tuple(r), 0)
+    assert old.cost == pytest.approx(1.867, abs=0.01)  # the recorded tooth
+    new = refine(case, old, width=ZOOM_WIDTH)
+    assert new.cost <= old.cost
+    assert new.x[0] == pytest.approx(truth[0], abs=1.0)
+    assert new.x[2] == pytest.approx(truth[2], abs=1.0)

@@ -33,10 +33,10 @@ def _far(a: tuple[float, ...], b: tuple[float, ...]) -> bool:
 
 @given(points, st.integers(1, 5))
 def test_basins_are_the_greedy_distinct_lowest(seen: list, count: int) -> None:
-    """Law: the starts are the lowest candidate, then each next-lowest one farther than
-    REFINE_WIDTH of the bounds (max-norm) from all kept before, at most ``count`` of them.
+    """Law: the starts are the lowest candidate, then each next-lowest distinct one.
 
-    The oracle walks the candidates by (cost, order seen), written out here without numpy's
+    Distinct: farther than REFINE_WIDTH of the bounds (max-norm) from all kept before; at
+    most ``count`` of them. The oracle walks the candidates by (cost, order seen), written out here without numpy's
     vector code: every kept pair is far apart, and every candidate left out is near a kept
     one of lower or equal cost (or the list was full).
     """
@@ -56,8 +56,10 @@ def test_basins_are_the_greedy_distinct_lowest(seen: list, count: int) -> None:
 
 
 def test_reproduced_at_the_limit_from_both_sides() -> None:
-    """A fit reproduces the evidence when every normalised residual is within REPRODUCED
-    sigma, the limit included (the report's verdict uses the same rule)."""
+    """A fit reproduces the evidence when every normalised residual is within REPRODUCED sigma.
+
+    The limit itself included (the report's verdict uses the same rule).
+    """
     assert reproduced(Fit((1.0,), 0.0, (REPRODUCED, -REPRODUCED, 0.0), 0))
     assert not reproduced(Fit((1.0,), 0.0, (0.0, np.nextafter(REPRODUCED, 4.0)), 0))
     assert not reproduced(Fit((1.0,), 0.0, (-np.nextafter(REPRODUCED, 4.0),), 0))
