@@ -12,6 +12,7 @@ with the replay's fast Node tests (or, for ``replay_js_browser``, its browser te
     nice -n 19 python -m benchmarks.mutation run --targets kernel --modules devs_crash/bags.py
     python -m benchmarks.mutation run --targets kernel --rerun-survivors   # after new tests
     nice -n 19 python -m benchmarks.mutation run --targets physics --sample 200 --seed 0
+    nice -n 19 python -m benchmarks.mutation run --targets physics --sample 200 --seed 18 --batch 50
     python -m benchmarks.mutation ci --seed 0 --max 40                      # the CI subset
 
 Scores are ``killed / (killed + survived)``; timeouts count as killed (as mutmut and Stryker do),
@@ -43,6 +44,7 @@ from benchmarks.mutmut_runner import (
     KILLED,
     SURVIVED,
     WORK,
+    draw,
     mutant_names,
     mutmut,
     outcomes,
@@ -61,6 +63,34 @@ def run_mutmut(
     run_names(work, target.name, max_children, names)
     wanted = set(modules)
     return {k: v for k, v in outcomes(work).items() if module_of(k) in wanted}
+
+
+def run_batches(
+    target: Target, modules: tuple[str, ...], args: argparse.Namespace, names: tuple[str, ...]
+) -> dict[str, str]:
+    """Run a sample ``--batch`` mutants at a time in the order drawn, results after each batch.
+
+    mutmut runs the mutants it is given fast ones first, so a run stopped part-way would
+    leave a sample biased towards cheap mutants; batches in draw order leave a uniform one
+    (each batch's results are written before the next starts). The scratch copy is refreshed
+    once, before the first batch: tests written meanwhile wait for ``--rerun-survivors``.
+    ``names`` (survivors to re-run, ``--mutants``) go after the sample.
+    """
+    work = scratch(target, modules, WORK / target.name)
+    pool = mutant_names(work, modules)
+    drawn = draw(pool, args.seed, args.sample)
+    order = [*drawn, *sorted(set(names) - set(drawn))]
+    print(f"{target.name}: {len(drawn)} mutants drawn with seed {args.seed}", flush=True)
+    wanted = set(modules)
+    found: dict[str, str] = {}
+    for start in range(0, len(order), args.batch):
+        run_names(work, target.name, args.max_children, tuple(order[start : start + args.batch]))
+        found = {k: v for k, v in outcomes(work).items() if module_of(k) in wanted}
+        for module in modules:
+            write_results(module_summary(target, module, found, {}), args.results)
+        done = min(start + args.batch, len(order))
+        print(f"{target.name}: {done} of {len(order)} run", flush=True)
+    return found
 
 
 def module_summary(
@@ -142,13 +172,17 @@ def cmd_run(args: argparse.Namespace) -> int:
                 names = tuple(sorted(k for k, v in before.items() if v in SURVIVED))
                 if not names:
                     print(f"{name}: no survivors to re-run")
-            if args.sample:  # with --rerun-survivors: the sample and the survivors
-                work = scratch(target, modules, WORK / target.name)
-                pool = mutant_names(work, modules)
-                drawn = sample(pool, args.seed, args.sample)
-                names = tuple(sorted({*set(names) & set(pool), *drawn}))
-                print(f"{name}: {len(drawn)} mutants drawn with seed {args.seed}", flush=True)
-            found = run_mutmut(target, modules, args.max_children, names)
+            names = tuple(sorted({*names, *(n for n in args.mutants.split(",") if n)}))
+            if args.sample and args.batch:
+                found = run_batches(target, modules, args, names)
+            else:
+                if args.sample:  # with --rerun-survivors: the sample and the survivors
+                    work = scratch(target, modules, WORK / target.name)
+                    pool = mutant_names(work, modules)
+                    drawn = sample(pool, args.seed, args.sample)
+                    names = tuple(sorted({*set(names) & set(pool), *drawn}))
+                    print(f"{name}: {len(drawn)} mutants drawn with seed {args.seed}", flush=True)
+                found = run_mutmut(target, modules, args.max_children, names)
             diffs = _diffs(target, found)
         for module in modules:
             summary = module_summary(target, module, found, diffs)
@@ -205,6 +239,10 @@ def main(argv: list[str] | None = None) -> int:
         "--sample", type=int, default=0, help="run only N mutants of the modules, drawn by --seed"
     )
     run.add_argument("--seed", type=int, default=0, help="seed of --sample (random.Random)")
+    run.add_argument(
+        "--batch", type=int, default=0, help="run --sample N at a time in draw order (stoppable)"
+    )
+    run.add_argument("--mutants", default="", help="comma list: run these mutants (by name) too")
     run.set_defaults(func=cmd_run)
     rep = sub.add_parser("report", help="results files from the outcomes stored so far")
     rep.add_argument("--targets", default="kernel", help="comma list of targets")

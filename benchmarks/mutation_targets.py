@@ -47,14 +47,29 @@ TARGETS = {
             0.9,
             exclude=("devs_crash/testing.py",),
         ),
+        # The physics' callers' tests too: tests/models (the detector, vehicles, run-out,
+        # pedestrians meeting cars (vru_impact), yielding (motion), the catalog and IDM
+        # (validators)), tests/safety (LegTrack of tracks.py), the VRU scenarios and the
+        # registry (vru_impact, validators), the run file's VRU frames (about 75 s in all on
+        # an idle core). Left out, slow for what they add per mutant: the browser tests
+        # (tests/replay/test_replay_invariant.py, test_replay_vru.py: a Chromium per test),
+        # tests/replay/test_export.py (GIF encoding in a subprocess), the CLI tests (a
+        # subprocess each), and tests/scenario/test_ncap_sampled.py, tests/fuzz/test_fuzz.py
+        # and test_api.py (17 s together, reaching the physics only through the detector
+        # and vehicles that tests/models already runs).
         Target(
             "physics",
             ("atomic_models/physics/*.py",),
             (
                 "tests/physics",
-                "tests/models/test_detector.py",
-                "tests/models/test_vehicle.py",
-                "tests/models/test_vehicle_runout.py",
+                "tests/models",
+                "tests/safety",
+                "tests/scenario/test_vru.py",
+                "tests/scenario/test_ncap_vru.py",
+                "tests/scenario/test_vru_start_time.py",
+                "tests/scenario/test_registry.py",
+                "tests/runfile/test_mut_runfile_frames.py",
+                "tests/fuzz/test_fuzz_vru.py",
             ),
             0.9,
         ),

@@ -19,6 +19,7 @@ __all__ = [
     "KILLED",
     "SURVIVED",
     "WORK",
+    "draw",
     "env",
     "mutant_names",
     "mutmut",
@@ -124,6 +125,18 @@ def mutant_names(work: Path, modules: tuple[str, ...]) -> list[str]:
         )
     names: list[str] = json.loads(made.stdout)
     return names
+
+
+def draw(pool: list[str], seed: int, most: int) -> list[str]:
+    """``most`` mutants drawn with ``random.Random(seed)`` from the sorted pool, in draw order.
+
+    Equivalents are left out. Every prefix of the draw is itself a uniform sample, so a run
+    stopped part-way through it still measures an unbiased one (mutmut runs fast mutants first).
+    """
+    pool = sorted(n for n in pool if n not in equivalents())
+    if len(pool) <= most:
+        return random.Random(seed).sample(pool, len(pool))
+    return random.Random(seed).sample(pool, most)
 
 
 def sample(pool: list[str], seed: int, most: int) -> list[str]:
