@@ -19,6 +19,7 @@ from atomic_models.physics.impact import (
     ImpactError,
     ImpactMode,
     RigidBody,
+    clock_hour,
     closing_speed,
     planar_impact,
 )
@@ -249,3 +250,15 @@ def test_a_normal_of_any_length_is_normalised_in_both_components() -> None:
     a = RigidBody(1000, 1500, (0, 0), (10, 5), 90)
     assert closing_speed(a, B, (2.0, 0.0), (3.0, 4.0)) == pytest.approx(10.0, abs=1e-12)
     assert closing_speed(a, B, (2.0, 0.0), (0.3, 0.4)) == pytest.approx(10.0, abs=1e-12)
+
+
+@pytest.mark.parametrize("pdof", [0.0, 14.0, 15.0, 16.0, 44.0, 45.0, 180.0, 344.0, 345.0, 359.0])
+@pytest.mark.parametrize("turns", [-2, -1, 1, 2])
+def test_a_pdof_whole_turns_away_is_on_the_same_hour(pdof: float, turns: int) -> None:
+    """Law: a PDOF is an angle, so adding whole turns changes no clock hour.
+
+    Known answers at the sector edges (half-up, the docstring): 375° is 15° (1 o'clock),
+    -16° is 344° (11 o'clock), -15° is 345° (12 o'clock); every value here is exact.
+    """
+    assert clock_hour(pdof + 360.0 * turns) == clock_hour(pdof)
+    assert (clock_hour(375.0), clock_hour(-16.0), clock_hour(-15.0)) == (1, 11, 12)
