@@ -130,10 +130,11 @@ def mutant_names(work: Path, modules: tuple[str, ...]) -> list[str]:
 def draw(pool: list[str], seed: int, most: int) -> list[str]:
     """``most`` mutants drawn with ``random.Random(seed)`` from the sorted pool, in draw order.
 
-    Equivalents are left out. Every prefix of the draw is itself a uniform sample, so a run
-    stopped part-way through it still measures an unbiased one (mutmut runs fast mutants first).
+    Every prefix of the draw is itself a uniform sample, so a run stopped part-way through it
+    still measures an unbiased one (mutmut runs fast mutants first). Equivalents stay in the
+    pool (the results report them apart): listing one later must not change the draw.
     """
-    pool = sorted(n for n in pool if n not in equivalents())
+    pool = sorted(pool)
     if len(pool) <= most:
         return random.Random(seed).sample(pool, len(pool))
     return random.Random(seed).sample(pool, most)
