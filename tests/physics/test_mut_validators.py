@@ -33,18 +33,26 @@ class PartError(ValueError):
     """An error kind of some model (as ImpactError is the impact's)."""
 
 
-@attrs.frozen
-class Part:
-    """A model's parameters, one field per validator."""
+def make_part() -> type:
+    """A model's parameters, one field per validator.
 
-    fin: Any = attrs.field(default=1.0, validator=finite())
-    pos: Any = attrs.field(default=1.0, validator=positive())
-    pos_inf: Any = attrs.field(default=1.0, validator=positive(allow_inf=True))
-    opt: Any = attrs.field(default=None, validator=positive_or_none())
-    low: Any = attrs.field(default=2.0, validator=at_least(-1.5))
-    low_inf: Any = attrs.field(default=2.0, validator=at_least(0.0, allow_inf=True))
-    span: Any = attrs.field(default=0.5, validator=in_range(0.0, 1.0))
-    own: Any = attrs.field(default=1.0, validator=positive(PartError))
+    Made inside each test: the validators are then built while a test runs, so that mutmut
+    (which maps each function to the tests that call it) sees these tests reach them; a
+    class made at import time builds its validators before any test starts.
+    """
+
+    @attrs.frozen
+    class Part:
+        fin: Any = attrs.field(default=1.0, validator=finite())
+        pos: Any = attrs.field(default=1.0, validator=positive())
+        pos_inf: Any = attrs.field(default=1.0, validator=positive(allow_inf=True))
+        opt: Any = attrs.field(default=None, validator=positive_or_none())
+        low: Any = attrs.field(default=2.0, validator=at_least(-1.5))
+        low_inf: Any = attrs.field(default=2.0, validator=at_least(0.0, allow_inf=True))
+        span: Any = attrs.field(default=0.5, validator=in_range(0.0, 1.0))
+        own: Any = attrs.field(default=1.0, validator=positive(PartError))
+
+    return Part
 
 
 def message(field: str, rule: str, value: Any) -> str:
@@ -83,6 +91,7 @@ def test_each_rule_from_both_sides_with_its_whole_message(
     field: str, good: list[Any], bad: list[Any], rule: str
 ) -> None:
     """Values on the boundary and just inside pass; just outside, NaN, bools fail, named whole."""
+    Part = make_part()
     for value in good:
         assert getattr(Part(**{field: value}), field) == value
     for value in bad:
@@ -96,6 +105,7 @@ def test_each_rule_from_both_sides_with_its_whole_message(
 
 def test_positive_or_none_takes_none_or_a_finite_positive_number() -> None:
     """None is "unknown"; otherwise the rule is ``positive``'s, with its message."""
+    Part = make_part()
     assert Part(opt=None).opt is None
     assert Part(opt=TINY).opt == TINY
     for value in (0.0, -1.0, INF, NAN, True):
@@ -109,6 +119,7 @@ def test_a_models_own_error_kind_is_raised_and_is_a_field_error() -> None:
 
     It is named PartError, lives in PartError's module, and is the same class every time.
     """
+    Part = make_part()
     with pytest.raises(PartError) as first:
         Part(own=0.0)
     with pytest.raises(FieldError) as second:
@@ -124,6 +135,7 @@ def test_a_models_own_error_kind_is_raised_and_is_a_field_error() -> None:
 
 def test_a_field_error_passed_as_the_kind_is_used_as_it_is() -> None:
     """Asking for FieldError itself (the default) raises exactly FieldError."""
+    Part = make_part()
     with pytest.raises(FieldError) as caught:
         Part(pos=0)
     assert type(caught.value) is FieldError
