@@ -85,7 +85,12 @@ def run_batches(
     found: dict[str, str] = {}
     for start in range(0, len(order), args.batch):
         run_names(work, target.name, args.max_children, tuple(order[start : start + args.batch]))
-        found = {k: v for k, v in outcomes(work).items() if module_of(k) in wanted}
+        ran = set(order)  # verdicts of earlier runs (other tests, other code) count as not run
+        found = {
+            k: (v if k in ran else "not checked")
+            for k, v in outcomes(work).items()
+            if module_of(k) in wanted
+        }
         for module in modules:
             write_results(module_summary(target, module, found, {}), args.results)
         done = min(start + args.batch, len(order))
@@ -198,7 +203,14 @@ def cmd_report(args: argparse.Namespace) -> int:
         modules = modules_of(target)
         if target.kind == "js":
             raise SystemExit(f"--targets: {name} is a Stryker target; its results come from run")
+        if args.modules:
+            modules = tuple(m for m in modules if m in args.modules.split(","))
         found = {k: v for k, v in outcomes(WORK / target.name).items() if module_of(k) in modules}
+        if args.sample:  # only the draw's verdicts (and --mutants'): older ones count as not run
+            work = scratch(target, modules, WORK / target.name)
+            keep = {*draw(mutant_names(work, modules), args.seed, args.sample)}
+            keep |= {n for n in args.mutants.split(",") if n}
+            found = {k: (v if k in keep else "not checked") for k, v in found.items()}
         diffs = _diffs(target, found) if args.diffs else {}
         for module in modules:
             summary = module_summary(target, module, found, diffs)
@@ -248,6 +260,12 @@ def main(argv: list[str] | None = None) -> int:
     rep.add_argument("--targets", default="kernel", help="comma list of targets")
     rep.add_argument("--results", type=Path, default=RESULTS, help="folder of per-module JSON")
     rep.add_argument("--diffs", action="store_true", help="add each survivor's diff (slow)")
+    rep.add_argument("--modules", default="", help="comma list: only these modules of the targets")
+    rep.add_argument(
+        "--sample", type=int, default=0, help="count only the verdicts of this seeded draw"
+    )
+    rep.add_argument("--seed", type=int, default=0, help="seed of --sample (random.Random)")
+    rep.add_argument("--mutants", default="", help="comma list: count these mutants' verdicts too")
     rep.set_defaults(func=cmd_report)
     tab = sub.add_parser("table", help="the results files as a Markdown table")
     tab.add_argument("--results", type=Path, default=RESULTS, help="folder of per-module JSON")
