@@ -78,7 +78,7 @@ def run_batches(
     """
     work = scratch(target, modules, WORK / target.name)
     pool = mutant_names(work, modules)
-    drawn = draw(pool, args.seed, args.sample)
+    drawn = draw(pool, args.seed, args.sample)[args.skip :]
     order = [*drawn, *sorted(set(names) - set(drawn))]
     print(f"{target.name}: {len(drawn)} mutants drawn with seed {args.seed}", flush=True)
     wanted = set(modules)
@@ -255,6 +255,9 @@ def main(argv: list[str] | None = None) -> int:
         "--batch", type=int, default=0, help="run --sample N at a time in draw order (stoppable)"
     )
     run.add_argument("--mutants", default="", help="comma list: run these mutants (by name) too")
+    run.add_argument(
+        "--skip", type=int, default=0, help="with --batch: skip the first K drawn (run before)"
+    )
     run.set_defaults(func=cmd_run)
     rep = sub.add_parser("report", help="results files from the outcomes stored so far")
     rep.add_argument("--targets", default="kernel", help="comma list of targets")
