@@ -70,3 +70,29 @@ def test_a_braking_follower_crosses_where_the_parabola_does() -> None:
     assert t == pytest.approx(5.0 - math.sqrt(7.0), abs=1e-9)
     # the gap never falls below 46 m (at rest after 5 s): a 40 m threshold is never crossed
     assert crossing_time(f, lead, 4.0, (1.0, 40.0, 0.0), 0.0) == INFINITY
+
+
+def test_each_piece_between_breakpoints_takes_its_own_accelerations() -> None:
+    """Each piece between two breakpoints has its own constant accelerations.
+
+    Follower 10 m/s accelerating at 2 m/s² to 20 m/s (at 5 s), leader 200 m ahead at 20 m/s
+    braking at 1 m/s² (to rest at 20 s): pieces [0, 5], [5, 20], [20, ∞). On [5, 20]:
+    s_f = 20 t - 35 and s_l = 190 + 20 t - t² / 2, so gap = 225 - t² / 2, which is 125 m at
+    t = sqrt(200) (on [0, 5] the gap, 200 + 10 t - 1.5 t², stays above 200 m).
+    """
+    f = _leg(-10.0, 10.0, 2.0, 20.0)
+    lead = PathLeg("lead", 0.0, ROUTE, 190.0, 20.0, -1.0, 20.0)
+    t = crossing_time(f, lead, 0.0, (1.0, 125.0, 0.0), 0.0)
+    assert t == pytest.approx(math.sqrt(200.0), abs=1e-9)
+
+
+def test_starting_on_the_threshold_and_going_inside_is_no_crossing() -> None:
+    """Equal speeds, the gap exactly the threshold at t_from, the follower accelerating.
+
+    h = gap - 50 = -t² (then -25 - 10 (t - 5) past the follower's 5 s breakpoint): h is 0 at
+    t_from and negative after it, so it never changes sign after t_from: no crossing, also
+    not at the breakpoint (h was already inside: zero slope, negative curvature).
+    """
+    f = _leg(0.0, 10.0, 2.0, 20.0)
+    lead = PathLeg("lead", 0.0, ROUTE, 50.0, 10.0, 0.0, 10.0)
+    assert crossing_time(f, lead, 0.0, (1.0, 50.0, 0.0), 0.0) == INFINITY

@@ -12,6 +12,7 @@ from __future__ import annotations
 import pytest
 
 from atomic_models import get_vehicle
+from atomic_models.physics.impact import ImpactMode
 from atomic_models.physics.rigid_body import RigidBody
 from atomic_models.physics.vru_impact import GRAVITY, VruImpact, resolve
 
@@ -32,6 +33,7 @@ def test_a_car_into_a_pedestrian_either_order() -> None:
         ("car", "ped"), (CAR, WALKER), (body(2000, 0, 10), body(80, 2, 0)), (1.0, 0.0), EAST
     )
     assert impact is not None and impact.point == (1.0, 0.0)
+    assert (impact.mode, impact.critical_ratio) == (ImpactMode.FULL, 0.0)  # its docstring
     assert record == VruImpact("ped", "pedestrian", "car", 10.0, pytest.approx(20000 / 2080))
     impact, record = resolve(
         ("ped", "car"), (WALKER, CAR), (body(80, 2, 0), body(2000, 0, 10)), (1.0, 0.0), (-1, 0)
