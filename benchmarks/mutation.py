@@ -85,7 +85,7 @@ def run_batches(
     found: dict[str, str] = {}
     for start in range(0, len(order), args.batch):
         run_names(work, target.name, args.max_children, tuple(order[start : start + args.batch]))
-        ran = set(order)  # verdicts of earlier runs (other tests, other code) count as not run
+        ran = set(order[: start + args.batch])  # older verdicts (other tests) count as not run
         found = {
             k: (v if k in ran else "not checked")
             for k, v in outcomes(work).items()
