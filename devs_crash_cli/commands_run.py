@@ -160,15 +160,19 @@ def _run_and_write(
     if schedule is None:
         run = run_scenario(scenario, engine=engine)
     else:
-        writer = JsonLinesWriter(schedule, scenario.name)
-        try:
+        assert part is not None
+        writer: JsonLinesWriter | None = None
+        try:  # the writer made inside: an interrupt while it opens PATH.part removes it too
+            writer = JsonLinesWriter(schedule, scenario.name)
             run = run_scenario(scenario, engine=engine, observers=[writer])
         except (KeyboardInterrupt, SystemExit):  # an interrupt leaves no partial file
-            writer.close(complete=False)
-            writer.part.unlink(missing_ok=True)
+            if writer is not None:
+                writer.close(complete=False)
+            part.unlink(missing_ok=True)
             raise
         except BaseException:
-            writer.close(complete=False)  # a crash keeps PATH.part's whole lines to inspect
+            if writer is not None:  # a crash keeps PATH.part's whole lines to inspect
+                writer.close(complete=False)
             raise
         writer.close()
     write_run(run, output)

@@ -18,7 +18,9 @@ from pathlib import Path
 
 import pytest
 
+import devs_crash
 import devs_crash_cli
+import devs_crash_cli.commands_run
 from coupled_models import DEMO_SCENARIO
 from devs_crash_cli import main
 
@@ -114,3 +116,31 @@ def test_schedule_and_output_on_one_file(
         f"devs-crash: error: --schedule {same}: the same file as --output; give each a different name\n"
     )
     assert list(tmp_path.iterdir()) == []
+
+
+class _InterruptedOpening(devs_crash.JsonLinesWriter):
+    """The real writer, with a real SIGTERM arriving just after it made ``PATH.part``."""
+
+    def __init__(self, path: Path, model: str) -> None:
+        super().__init__(path, model)
+        os.kill(os.getpid(), signal.SIGTERM)  # main()'s handler raises Interrupted here
+        time.sleep(5)  # not reached: the handler runs at once
+
+
+def test_an_interrupt_while_the_schedule_opens_leaves_nothing(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Interrupt side, the narrowest window: SIGTERM while the writer is being made.
+
+    ``PATH.part`` exists but the run has not started: still nothing is left, exit 143.
+
+    Found when ``test_cli_interrupt.py`` sent SIGTERM as soon as the part appeared and, under
+    load, once left ``s.jsonl.part`` (the writer used to be made outside the cleanup).
+    """
+    monkeypatch.setattr(devs_crash_cli.commands_run, "JsonLinesWriter", _InterruptedOpening)
+    out, sched = tmp_path / "r.json", tmp_path / "s.jsonl"
+    assert main(["demo", "-o", str(out), "--schedule", str(sched)]) == 143
+    assert capsys.readouterr().err == (
+        "devs-crash: interrupted (SIGTERM); nothing half-written was left\n"
+    )
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
