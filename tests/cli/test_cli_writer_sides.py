@@ -144,3 +144,28 @@ def test_an_interrupt_while_the_schedule_opens_leaves_nothing(
         "devs-crash: interrupted (SIGTERM); nothing half-written was left\n"
     )
     assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
+class _InterruptedBeforeOpening(devs_crash.JsonLinesWriter):
+    """The real writer, with a real SIGTERM arriving before it made ``PATH.part``."""
+
+    def __init__(self, path: Path, model: str) -> None:
+        os.kill(os.getpid(), signal.SIGTERM)  # main()'s handler raises Interrupted here
+        super().__init__(path, model)
+
+
+def test_an_interrupt_before_the_schedule_opens_is_still_143(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Interrupt side: SIGTERM before ``PATH.part`` exists: nothing to remove, still exit 143.
+
+    The cleanup must not fail on the missing part (a FileNotFoundError would turn the
+    interrupt into exit 2).
+    """
+    monkeypatch.setattr(devs_crash_cli.commands_run, "JsonLinesWriter", _InterruptedBeforeOpening)
+    out, sched = tmp_path / "r.json", tmp_path / "s.jsonl"
+    assert main(["demo", "-o", str(out), "--schedule", str(sched)]) == 143
+    assert capsys.readouterr().err == (
+        "devs-crash: interrupted (SIGTERM); nothing half-written was left\n"
+    )
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
