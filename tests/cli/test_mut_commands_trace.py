@@ -90,6 +90,13 @@ def test_a_missing_module_is_named() -> None:
     )
 
 
+def test_the_first_colon_splits(here: str) -> None:
+    """Rule: the module is everything before the first colon (a second one belongs to the name)."""
+    assert _refused("examples.gpt:GPT:x") == (
+        "'examples.gpt:GPT:x': module 'examples.gpt' has no 'GPT:x'"
+    )
+
+
 def test_a_missing_name_is_named(here: str) -> None:
     """Rule: a missing factory (or a missing part of a dotted one) names the whole factory."""
     assert (

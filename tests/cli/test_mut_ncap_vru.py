@@ -155,6 +155,22 @@ def test_rows_with_aeb() -> None:
     )
 
 
+@pytest.mark.parametrize("kind", ["cpna", "cpfa"])
+def test_a_late_contact_is_further_along_the_walk(kind: str) -> None:
+    """Known answer: braking delays the contact; the road user walks on at its speed meanwhile.
+
+    So a hit row's position (from the side the road user comes from) is the planned one plus
+    v_u (t − t_contact) / w: more than planned on either side (CPFA's farside rows measure
+    from the north edge). Within 1 % of the width (the VUT's own lateral drift is nil).
+    """
+    hits = [r for r in run_vru_matrix(kind, aeb=True) if not r["avoided"]]
+    assert len(hits) >= 5
+    for r in hits:
+        walked = r["vru_kmh"] / 3.6 * (r["t"] - r["t_contact"]) / W
+        assert walked > 0.05
+        assert r["position_got"] == pytest.approx(r["position"] + walked, abs=0.01)
+
+
 def test_a_scenario_without_vut_and_vru_is_refused(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
