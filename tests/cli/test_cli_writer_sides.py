@@ -169,3 +169,21 @@ def test_an_interrupt_before_the_schedule_opens_is_still_143(
         "devs-crash: interrupted (SIGTERM); nothing half-written was left\n"
     )
     assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
+def test_a_folder_in_the_parts_place_is_a_clear_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Crash side, before the writer exists: ``PATH.part`` is a folder, so it cannot be opened.
+
+    Exit 2 with the operating system's words naming the part, no run file, the folder left
+    as it was (nothing to close: the writer was never made).
+    """
+    out, sched = tmp_path / "r.json", tmp_path / "s.jsonl"
+    (tmp_path / "s.jsonl.part").mkdir()
+    assert main(["demo", "-o", str(out), "--schedule", str(sched)]) == 2
+    assert capsys.readouterr().err == (
+        f"devs-crash: error: [Errno 21] Is a directory: '{tmp_path / 's.jsonl.part'}'\n"
+    )
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.jsonl.part"]
+    assert list((tmp_path / "s.jsonl.part").iterdir()) == []
