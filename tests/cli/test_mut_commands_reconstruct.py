@@ -66,9 +66,9 @@ def _report() -> dict[str, Any]:
             {
                 "name": "rest.gv80.x",
                 "measured": 58.25,
-                "predicted": 58.3125,
+                "predicted": 58.312537,
                 "sigma": 0.5,
-                "residual": 0.0625,
+                "residual": 0.062537,
                 "normalised": 0.125,
             },
             {
@@ -78,6 +78,14 @@ def _report() -> dict[str, Any]:
                 "sigma": 5.0,
                 "residual": None,
                 "normalised": -3.0,
+            },
+            {
+                "name": "rest.morning.y",
+                "measured": 0.0,
+                "predicted": 2.5e-07,
+                "sigma": 0.5,
+                "residual": 2.5e-07,
+                "normalised": 0.0,
             },
         ],
         "fit": {"cost": 0.1, "evaluations": 10, "reproduced": True, "verdict": "reproduced"},
@@ -102,7 +110,11 @@ def _report() -> dict[str, Any]:
 
 
 def test_summary_whole() -> None:
-    """Known answer (the format): every line of the hand-made report's summary."""
+    """Known answer (the format): every line of the hand-made report's summary.
+
+    Fitted values are shown to 6 significant digits (``g``: 58.312537 as 58.3125, a tiny
+    one as 2.5e-07).
+    """
     report = _report()
     validate_report(report)
     assert summary(report) == [
@@ -111,6 +123,7 @@ def test_summary_whole() -> None:
         "  impact.friction = 0.90 1 (AT A BOUND: widen it)",
         "  evidence rest.gv80.x: measured 58.25, fitted 58.3125 (+0.12 sigma)",
         "  evidence rest.morning.heading: measured 120, fitted - (-3.00 sigma)",
+        "  evidence rest.morning.y: measured 0, fitted 2.5e-07 (+0.00 sigma)",
         "  gv80: 12.5 m skid, braking began at 64.2 km/h [62.1, 66.5]",
         "  morning: 3 m skid, braking began at 30.0 km/h",
         "  warning: impact.friction is at its bound 0.9",
