@@ -257,3 +257,13 @@ def test_a_terminal_gets_one_bar_per_stage(monkeypatch: pytest.MonkeyPatch) -> N
         ("confidence region (draws)", 4, 3),
     ]
     assert "generations): " not in sys.stdout.getvalue()
+
+
+def test_plain_progress_steps_are_whole_fifths(capsys: pytest.CaptureFixture[str]) -> None:
+    """Rule: the step is the whole part of a fifth (12 draws: every 2, not every 2.4)."""
+    with _Progress() as progress:
+        for done in range(1, 13):
+            progress("region", done, 12)
+    assert capsys.readouterr().out.splitlines() == [
+        f"confidence region (draws): {k}/12" for k in (2, 4, 6, 8, 10, 12)
+    ]
