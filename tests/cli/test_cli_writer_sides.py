@@ -18,7 +18,9 @@ from pathlib import Path
 
 import pytest
 
+import devs_crash
 import devs_crash_cli
+import devs_crash_cli.commands_run
 from coupled_models import DEMO_SCENARIO
 from devs_crash_cli import main
 
@@ -114,3 +116,74 @@ def test_schedule_and_output_on_one_file(
         f"devs-crash: error: --schedule {same}: the same file as --output; give each a different name\n"
     )
     assert list(tmp_path.iterdir()) == []
+
+
+class _InterruptedOpening(devs_crash.JsonLinesWriter):
+    """The real writer, with a real SIGTERM arriving just after it made ``PATH.part``."""
+
+    def __init__(self, path: Path, model: str) -> None:
+        super().__init__(path, model)
+        os.kill(os.getpid(), signal.SIGTERM)  # main()'s handler raises Interrupted here
+        time.sleep(5)  # not reached: the handler runs at once
+
+
+def test_an_interrupt_while_the_schedule_opens_leaves_nothing(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Interrupt side, the narrowest window: SIGTERM while the writer is being made.
+
+    ``PATH.part`` exists but the run has not started: still nothing is left, exit 143.
+
+    Found when ``test_cli_interrupt.py`` sent SIGTERM as soon as the part appeared and, under
+    load, once left ``s.jsonl.part`` (the writer used to be made outside the cleanup).
+    """
+    monkeypatch.setattr(devs_crash_cli.commands_run, "JsonLinesWriter", _InterruptedOpening)
+    out, sched = tmp_path / "r.json", tmp_path / "s.jsonl"
+    assert main(["demo", "-o", str(out), "--schedule", str(sched)]) == 143
+    assert capsys.readouterr().err == (
+        "devs-crash: interrupted (SIGTERM); nothing half-written was left\n"
+    )
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
+class _InterruptedBeforeOpening(devs_crash.JsonLinesWriter):
+    """The real writer, with a real SIGTERM arriving before it made ``PATH.part``."""
+
+    def __init__(self, path: Path, model: str) -> None:
+        os.kill(os.getpid(), signal.SIGTERM)  # main()'s handler raises Interrupted here
+        super().__init__(path, model)
+
+
+def test_an_interrupt_before_the_schedule_opens_is_still_143(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Interrupt side: SIGTERM before ``PATH.part`` exists: nothing to remove, still exit 143.
+
+    The cleanup must not fail on the missing part (a FileNotFoundError would turn the
+    interrupt into exit 2).
+    """
+    monkeypatch.setattr(devs_crash_cli.commands_run, "JsonLinesWriter", _InterruptedBeforeOpening)
+    out, sched = tmp_path / "r.json", tmp_path / "s.jsonl"
+    assert main(["demo", "-o", str(out), "--schedule", str(sched)]) == 143
+    assert capsys.readouterr().err == (
+        "devs-crash: interrupted (SIGTERM); nothing half-written was left\n"
+    )
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
+def test_a_folder_in_the_parts_place_is_a_clear_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Crash side, before the writer exists: ``PATH.part`` is a folder, so it cannot be opened.
+
+    Exit 2 with the operating system's words naming the part, no run file, the folder left
+    as it was (nothing to close: the writer was never made).
+    """
+    out, sched = tmp_path / "r.json", tmp_path / "s.jsonl"
+    (tmp_path / "s.jsonl.part").mkdir()
+    assert main(["demo", "-o", str(out), "--schedule", str(sched)]) == 2
+    assert capsys.readouterr().err == (
+        f"devs-crash: error: [Errno 21] Is a directory: '{tmp_path / 's.jsonl.part'}'\n"
+    )
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.jsonl.part"]
+    assert list((tmp_path / "s.jsonl.part").iterdir()) == []
