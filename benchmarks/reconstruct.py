@@ -107,6 +107,28 @@ def _case(
     )  # fmt: skip
 
 
+def forward_run(
+    seed: int, k: int
+) -> tuple[np.random.Generator, tuple[str, str, str, str], list[float], dict[str, Any]]:
+    """Case ``k``'s draw and forward run.
+
+    Returns the generator (it goes on to draw the noise), the routes and cars
+    ``(a, b, car_a, car_b)``, the truth (speed a, offset, speed b) and the run.
+    """
+    rng = np.random.default_rng([seed, k])
+    a, b = PAIRS[int(rng.integers(len(PAIRS)))]
+    car_a, car_b = (CARS[int(i)] for i in rng.integers(len(CARS), size=2))
+    truth = [float(rng.uniform(20, 100)), float(rng.uniform(-4, 4)), float(rng.uniform(20, 100))]
+    probe = _case(a, b, car_a, car_b, None, 0.3)
+    return rng, (a, b, car_a, car_b), truth, simulate_candidate(probe, probe.values(truth))
+
+
+def exact_case(seed: int, k: int) -> tuple[Case, list[float], dict[str, Any]]:
+    """Case ``k``'s noise-free reconstruction case (sigma 0.05 m), its truth and forward run."""
+    _, (a, b, car_a, car_b), truth, run = forward_run(seed, k)
+    return _case(a, b, car_a, car_b, run["rest"], 0.05), truth, run
+
+
 def _old_fit(case: Case, part: dict[str, Any], runs: int) -> Fit:
     """An earlier run's fit of ``case`` (its ``x``), with its residuals recomputed."""
     r = residuals(case, part["x"])
@@ -127,18 +149,13 @@ def _one_case(
     """
     k, seed, samples, parts, known = task
     old = known.get("refine") if known is not None else None
-    rng = np.random.default_rng([seed, k])
-    a, b = PAIRS[int(rng.integers(len(PAIRS)))]
-    car_a, car_b = (CARS[int(i)] for i in rng.integers(len(CARS), size=2))
-    truth = [float(rng.uniform(20, 100)), float(rng.uniform(-4, 4)), float(rng.uniform(20, 100))]
-    probe = _case(a, b, car_a, car_b, None, 0.3)
-    run = simulate_candidate(probe, probe.values(truth))
+    rng, (a, b, car_a, car_b), truth, run = forward_run(seed, k)
     if not run["collisions"] or len(run["rest"]) < 2:
         return None
     out: dict[str, Any] = {"k": k, "routes": [a, b], "cars": [car_a, car_b], "truth": truth}
     if "exact" in parts:
         t0, c0 = time.perf_counter(), time.process_time()
-        exact = _case(a, b, car_a, car_b, run["rest"], 0.05)
+        exact = _case(a, b, car_a, car_b, run["rest"], 0.05)  # exact_case's, without a re-run
         if old is None:
             best = fit(exact)
         else:

@@ -175,7 +175,7 @@ def fit(
         told = (
             progress
             if attempt == 0 or progress is None
-            else _offset(progress, attempt - 1, maxiter)
+            else _offset(progress, attempt - 1, maxiter, restarts)
         )
         result, spent, seen = _evolve(
             case,
@@ -214,11 +214,11 @@ def fit(
     return attrs.evolve(best, evaluations=runs)
 
 
-def _offset(progress: Progress, done: int, maxiter: int) -> Progress:
-    """``progress`` for the ``done + 1``-th restart: its generations counted after the earlier ones."""
+def _offset(progress: Progress, done: int, maxiter: int, restarts: int) -> Progress:
+    """``progress`` for restart ``done + 1`` of ``restarts``: its generations after the earlier ones'."""
 
     def told(stage: str, generation: int, total: int) -> None:
-        progress(stage, done * maxiter + generation, RESTARTS * maxiter)
+        progress(stage, done * maxiter + generation, restarts * maxiter)
 
     return told
 

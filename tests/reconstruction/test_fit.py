@@ -2,15 +2,12 @@
 
 from __future__ import annotations
 
-from typing import Any
-
-import numpy as np
 import pytest
 from recon_cases import DEMO_CASE
 
-from benchmarks.reconstruct import CARS, PAIRS, _case
+from benchmarks.reconstruct import exact_case
 from coupled_models import DEMO_SCENARIO, load_scenario, run_scenario
-from reconstruction import fit, load_case, simulate_candidate
+from reconstruction import fit, load_case
 
 pytestmark = pytest.mark.slow
 
@@ -43,14 +40,8 @@ def test_noise_free_round_trip(k: int) -> None:
     A random forward run: random crossing routes and cars, speeds in 20–100 km/h, a random
     offset.
     """
-    rng = np.random.default_rng([42, k])
-    a, b = PAIRS[int(rng.integers(len(PAIRS)))]
-    car_a, car_b = (CARS[int(i)] for i in rng.integers(len(CARS), size=2))
-    truth = [float(rng.uniform(20, 100)), float(rng.uniform(-4, 4)), float(rng.uniform(20, 100))]
-    probe = _case(a, b, car_a, car_b, None, 0.1)
-    run = simulate_candidate(probe, probe.values(truth))
+    case, truth, run = exact_case(42, k)
     assert run["collisions"] and len(run["rest"]) == 2
-    case = _case(a, b, car_a, car_b, run["rest"], 0.05)
     best = fit(case)
     assert best.x[0] == pytest.approx(truth[0], abs=1.0)
     assert best.x[2] == pytest.approx(truth[2], abs=1.0)
@@ -67,13 +58,7 @@ def test_local_search_leaves_a_wrong_tooth() -> None:
     """
     from reconstruction import Fit, refine, residuals
 
-    rng = np.random.default_rng([0, 123])
-    a, b = PAIRS[int(rng.integers(len(PAIRS)))]
-    car_a, car_b = (CARS[int(i)] for i in rng.integers(len(CARS), size=2))
-    truth = [float(rng.uniform(20, 100)), float(rng.uniform(-4, 4)), float(rng.uniform(20, 100))]
-    probe = _case(a, b, car_a, car_b, None, 0.3)
-    run = simulate_candidate(probe, probe.values(truth))
-    case = _case(a, b, car_a, car_b, run["rest"], 0.05)
+    case, truth, _ = exact_case(0, 123)
     start = (59.15481537753451, 3.72344161552189, 67.39842503904003)
     r = residuals(case, start)
     old = Fit(start, 0.5 * float(r @ r), tuple(r), 0)
@@ -84,17 +69,6 @@ def test_local_search_leaves_a_wrong_tooth() -> None:
     assert new.x[2] == pytest.approx(truth[2], abs=1.0)
 
 
-def _round_trip_case(k: int) -> tuple[Any, list[float]]:
-    """Noise-free case ``k`` of ``python -m benchmarks.reconstruct roundtrip`` (seed 0)."""
-    rng = np.random.default_rng([0, k])
-    a, b = PAIRS[int(rng.integers(len(PAIRS)))]
-    car_a, car_b = (CARS[int(i)] for i in rng.integers(len(CARS), size=2))
-    truth = [float(rng.uniform(20, 100)), float(rng.uniform(-4, 4)), float(rng.uniform(20, 100))]
-    probe = _case(a, b, car_a, car_b, None, 0.3)
-    run = simulate_candidate(probe, probe.values(truth))
-    return _case(a, b, car_a, car_b, run["rest"], 0.05), truth
-
-
 def test_distinct_basins_polished_find_the_true_tooth() -> None:
     """Round-trip case 81: the true basin is the global search's fourth distinct one.
 
@@ -103,7 +77,7 @@ def test_distinct_basins_polished_find_the_true_tooth() -> None:
     docs/guides/reconstruction.md), and the local search around it did not leave that tooth.
     The truth is the forward run's own speeds, which reproduce the rest positions exactly.
     """
-    case, truth = _round_trip_case(81)
+    case, truth, _ = exact_case(0, 81)
     best = fit(case)
     assert best.x[0] == pytest.approx(truth[0], abs=1.0)
     assert best.x[2] == pytest.approx(truth[2], abs=1.0)
@@ -121,7 +95,7 @@ def test_narrower_local_search_finds_the_tooth_next_door() -> None:
     from reconstruction import Fit, refine, residuals
     from reconstruction.fit import ZOOM_WIDTH
 
-    case, truth = _round_trip_case(142)
+    case, truth, _ = exact_case(0, 142)
     start = (62.482148171116116, -0.7415010172767806, 70.83429330990604)
     r = residuals(case, start)
     old = Fit(start, 0.5 * float(r @ r), tuple(r), 0)

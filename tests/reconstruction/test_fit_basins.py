@@ -63,3 +63,16 @@ def test_reproduced_at_the_limit_from_both_sides() -> None:
     assert reproduced(Fit((1.0,), 0.0, (REPRODUCED, -REPRODUCED, 0.0), 0))
     assert not reproduced(Fit((1.0,), 0.0, (0.0, np.nextafter(REPRODUCED, 4.0)), 0))
     assert not reproduced(Fit((1.0,), 0.0, (-np.nextafter(REPRODUCED, 4.0),), 0))
+
+
+def test_restart_progress_counts_on_across_the_restarts() -> None:
+    """Restart r (from 1) of R reports generation g as (r − 1)·maxiter + g of R·maxiter.
+
+    The CLI draws one bar for all restarts; its total is the ``restarts`` asked for.
+    """
+    from reconstruction.fit import _offset
+
+    told: list[tuple[str, int, int]] = []
+    _offset(lambda *a: told.append(a), 1, 20, 3)("restart", 5, 20)
+    _offset(lambda *a: told.append(a), 0, 20, 1)("restart", 20, 20)
+    assert told == [("restart", 25, 60), ("restart", 20, 20)]
