@@ -44,9 +44,9 @@ from benchmarks.mutmut_runner import (
     KILLED,
     SURVIVED,
     WORK,
+    diffs,
     draw,
     mutant_names,
-    mutmut,
     outcomes,
     run_names,
     sample,
@@ -127,9 +127,8 @@ def module_summary(
 
 
 def _diffs(target: Target, found: dict[str, str]) -> dict[str, str]:
-    """``mutmut show`` of every survivor."""
-    work = WORK / target.name
-    return {k: mutmut(work, "show", k).stdout for k, v in sorted(found.items()) if v in SURVIVED}
+    """``mutmut show`` of every survivor (one process for them all)."""
+    return diffs(WORK / target.name, sorted(k for k, v in found.items() if v in SURVIVED))
 
 
 def write_results(summary: dict[str, object], results: Path) -> Path:

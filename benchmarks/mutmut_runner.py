@@ -19,6 +19,7 @@ __all__ = [
     "KILLED",
     "SURVIVED",
     "WORK",
+    "diffs",
     "draw",
     "env",
     "mutant_names",
@@ -125,6 +126,44 @@ def mutant_names(work: Path, modules: tuple[str, ...]) -> list[str]:
         )
     names: list[str] = json.loads(made.stdout)
     return names
+
+
+_SHOW = """
+import json, sys
+from mutmut.mutation.data import SourceFileMutationData
+from mutmut.mutation.diff_apply import get_diff_for_mutant
+from mutmut.stats import status_by_exit_code
+from mutmut.utils.file_utils import walk_mutatable_files
+wanted = set(json.load(sys.stdin))
+out = {}
+for path in walk_mutatable_files():
+    data = SourceFileMutationData(path=path)
+    data.load()
+    for name in sorted(wanted & set(data.exit_code_by_key)):
+        status = status_by_exit_code[data.exit_code_by_key[name]]
+        out[name] = f"# {name}: {status}\\n" + get_diff_for_mutant(name, path=path) + "\\n"
+print(json.dumps(out))
+"""
+
+
+def diffs(work: Path, names: list[str]) -> dict[str, str]:
+    """``mutmut show NAME`` of every mutant ``names`` in one process (the same text).
+
+    ``mutmut show`` reads every mutated file's index to find one mutant, so a process per
+    survivor took about 30 s each under load; this reads them once.
+    """
+    shown = subprocess.run(
+        [sys.executable, "-c", _SHOW],
+        cwd=work,
+        env=env(work),
+        input=json.dumps(names),
+        capture_output=True,
+        text=True,
+    )
+    if shown.returncode != 0:
+        raise MutationRunError(f"showing {len(names)} mutants: {shown.stderr[-2000:]}")
+    found: dict[str, str] = json.loads(shown.stdout)
+    return found
 
 
 def draw(pool: list[str], seed: int, most: int) -> list[str]:
