@@ -1,0 +1,209 @@
+"""Behaviours the physics mutation sample (seed 18, draws 51-200) found unpinned, each by hand.
+
+Issue 18's physics sample ran these draws after round 4's tests (docs/quality.md, "Physics
+modules, round 5"); each test here pins the whole behaviour one of its survivors changed,
+with the answer worked out in its docstring: the broad phase's slot length, a pose jump at
+the very end of a contact search, a gap held exactly on a threshold, the integrator's
+starting step for a system at rest, a run-out's refusal of a non-body, the state of a
+sliding car on a leg track, and the point-mass impact's EES and yaw.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import attrs
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from atomic_models.physics import PathLeg
+from atomic_models.physics.broadphase import slot_length
+from atomic_models.physics.contact import first_contact
+from atomic_models.physics.crossing import crossing_time
+from atomic_models.physics.dopri import _root, integrate
+from atomic_models.physics.motion import FreeLeg
+from atomic_models.physics.planar import PlanarRunOut
+from atomic_models.physics.rigid_body import RigidBody
+from atomic_models.physics.runout import RunOut, RunOutError
+from atomic_models.physics.tracks import LegTrack
+from atomic_models.physics.vru_impact import point_mass_impact
+from coupled_models import DEMO_SCENARIO, load_scenario
+from devs_crash import INFINITY
+
+ROUTE = load_scenario(DEMO_SCENARIO).grid().route("west_east")
+G = 9.80665
+
+
+def test_the_slot_is_half_a_window_or_a_500th_of_the_horizon() -> None:
+    """The docstring's ``max(window / 2, horizon / 500)``, each side winning once."""
+    assert slot_length(10.0, 1.0) == 0.5  # half the window
+    assert slot_length(1000.0, 0.5) == 2.0  # 500 slots over the horizon
+    assert slot_length(250.0, 1.0) == 0.5  # the tie: both 0.5
+
+
+@attrs.frozen
+class Corner:
+    """A 4 m x 2 m box at rest at x = 0 that turns a corner onto x = 10 m at ``t_jump``.
+
+    The pose jumps (a radius-0 corner); the speed bound is 0 on each side of the jump.
+    """
+
+    t_jump: float
+    length: float = 4.0
+    width: float = 2.0
+
+    def pose_at(self, t: float) -> tuple[float, float, float]:
+        return (10.0 if t >= self.t_jump else 0.0, 0.0, 90.0)
+
+    def speed_bound(self, t0: float, t1: float) -> float:
+        return 0.0
+
+
+@attrs.frozen
+class Parked:
+    """A 4 m x 2 m box at rest at (10, 0)."""
+
+    length: float = 4.0
+    width: float = 2.0
+
+    def pose_at(self, t: float) -> tuple[float, float, float]:
+        return (10.0, 0.0, 90.0)
+
+    def speed_bound(self, t0: float, t1: float) -> float:
+        return 0.0
+
+
+@pytest.mark.parametrize("t1", [1.0, 1.5])
+def test_a_jump_at_the_last_instant_searched_is_a_contact_there(t1: float) -> None:
+    """The pose jumps onto the parked box at t = 1: the contact is at 1.0, also when t1 = 1.
+
+    Between jumps the speed bound is 0, so the search clears each piece at once; the jump's
+    own instant is tested just after it (``first_contact``'s docstring: jumps in (t0, t1]),
+    which is what finds this contact, even when the jump is the search's last instant.
+    """
+    found = first_contact(Corner(1.0), Parked(), 0.0, t1, jumps=[1.0])
+    assert found is not None
+    assert found.t == 1.0 and found.t_touch == 1.0
+    assert first_contact(Corner(1.0), Parked(), 0.0, math.nextafter(1.0, 0.0), jumps=[1.0]) is None
+
+
+def _leg(s0: float, v0: float, a: float, v_limit: float) -> PathLeg:
+    return PathLeg("car", 0.0, ROUTE, s0, v0, a, v_limit)
+
+
+def test_a_gap_held_exactly_on_the_threshold_then_opening_is_no_crossing() -> None:
+    """The gap held exactly on a 10 m threshold for 5 s, then opening: h never goes below 0.
+
+    Both accelerate at 1 m/s² from 10 m/s; the follower's limit is 15 m/s (reached at 5 s),
+    the leader's 20 m/s (at 10 s). The gap stays 14 - 4 = 10 m until 5 s, so h = gap - 10
+    is identically 0 on the first piece (not inside: inside is h < 0), then grows. A root
+    where h only touches zero is no crossing (``crossing_time``'s docstring).
+    """
+    follower, leader = _leg(0.0, 10.0, 1.0, 15.0), _leg(14.0, 10.0, 1.0, 20.0)
+    assert crossing_time(follower, leader, 4.0, (1.0, 10.0, 0.0), 0.0) == INFINITY
+
+
+def test_a_system_at_rest_starts_with_scipys_micro_step() -> None:
+    """dy/dt = 0: the starting step is max(1e-6, h0 1e-3) = 1e-6 s, as in scipy's RK45.
+
+    Hairer, Nørsett & Wanner II.4 (scipy's ``select_initial_step``): d1 = d2 = 0, so h1 =
+    max(1e-6, h0 10⁻³) with h0 = 1e-6, and the first step is min(100 h0, h1) = 1e-6; then
+    the error is 0 and every step grows tenfold. scipy is the oracle for every node.
+    """
+
+    def rest(t: float, y: Sequence[float]) -> list[float]:
+        return [0.0, 0.0]
+
+    sol, t_event, y_end = integrate(rest, [1.0, -2.0], 1.0, 1e-6, 1e-9, lambda y: 1.0)
+    ref = solve_ivp(rest, (0.0, 1.0), [1.0, -2.0], method="RK45", rtol=1e-6, atol=1e-9)
+    assert t_event is None and y_end == (1.0, -2.0)
+    assert sol.ts[1] == pytest.approx(1e-6, rel=1e-12)
+    np.testing.assert_allclose(sol.ts, ref.t, rtol=1e-12)
+
+
+def test_a_planar_run_out_refuses_a_start_that_is_not_a_body() -> None:
+    """The whole message: which field, the rule, what it got."""
+    with pytest.raises(RunOutError) as err:
+        PlanarRunOut(start=(0.0, 0.0))  # type: ignore[arg-type]
+    assert str(err.value) == "PlanarRunOut.start: must be a RigidBody (got tuple)"
+
+
+def _sliding(velocity: tuple[float, float]) -> LegTrack:
+    """A 1000 kg car heading east (90°) sliding from the origin at t = 2 s, not turning."""
+    body = RigidBody(1000.0, 1500.0, (0.0, 0.0), velocity, 90.0, 0.0)
+    return LegTrack([(2.0, FreeLeg("car", 2.0, RunOut(body, road_friction=0.7, gravity=G)))])
+
+
+def test_a_sliding_cars_state_is_its_speed_along_its_heading() -> None:
+    """Heading east, sliding at (3, 4) m/s: speed along the heading 3/5 of |v| = 5 - 0.7 g τ.
+
+    The closed-form run-out decelerates at μ g against the velocity without turning it
+    (``RunOut``'s docstring); ``safety.snapshot`` takes the speed along the heading,
+    v·(sin h, cos h) for h clockwise from north. At τ = 0.5 s: |v| = 5 - 3.4323275 =
+    1.5676725 m/s, 0.6 of it east: 0.9406035 m/s (below 1 m/s on purpose); the centre has
+    moved (5 τ - μ g τ²/2) = 1.6419181 m along (0.6, 0.8). ``states`` agrees.
+    """
+    track = _sliding((3.0, 4.0))
+    x, y, h, v = track.state_at(2.5)
+    d = 5.0 * 0.5 - 0.5 * 0.7 * G * 0.25
+    assert (x, y, h) == pytest.approx((0.6 * d, 0.8 * d, 90.0), abs=1e-12)
+    assert v == pytest.approx(0.6 * (5.0 - 0.7 * G * 0.5), abs=1e-12)
+    assert v == pytest.approx(0.9406035, abs=1e-7)
+    xs, ys, hs, vs = track.states([2.0, 2.5])
+    assert (xs[1], ys[1], hs[1], vs[1]) == pytest.approx((x, y, h, v), abs=1e-12)
+    assert track.state_at(2.0)[3] == pytest.approx(3.0, abs=1e-12)
+
+
+def test_a_car_sliding_backwards_has_speed_zero_along_its_heading() -> None:
+    """Heading east, sliding west at 3 m/s: the component along the heading is -3, taken as 0."""
+    track = _sliding((-3.0, 0.0))
+    assert track.state_at(2.25)[3] == 0.0
+    assert track.states([2.0, 2.25])[3].tolist() == [0.0, 0.0]
+
+
+def test_a_point_mass_impact_gives_each_body_its_delta_v_as_ees_and_no_yaw() -> None:
+    """EES_i = ΔV_i in a perfectly plastic point-mass impact; no yaw rate is exchanged.
+
+    The docstring's case, 2000 kg at 10 m/s east into 80 kg at rest, M = 2080 kg: the energy
+    lost is ½ (m1 m2 / M) v², split in proportion to the ΔVs (m2 v / M and m1 v / M), so
+    EES1² = 2 lost (m2 / M) / m1 = (m2 v / M)², i.e. EES1 = ΔV1 = 0.3846 m/s and EES2 =
+    ΔV2 = 9.615 m/s. The car spins at 0.5 rad/s and keeps it.
+    """
+    car = RigidBody(2000.0, 3000.0, (0.0, 0.0), (10.0, 0.0), 90.0, 0.5)
+    person = RigidBody(80.0, 10.0, (1.0, 0.0), (0.0, 0.0), 0.0, 0.0)
+    r = point_mass_impact(car, person, (1.0, 0.0))
+    assert r.ees1 == pytest.approx(800.0 / 2080.0, rel=1e-12)
+    assert r.ees2 == pytest.approx(20000.0 / 2080.0, rel=1e-12)
+    assert r.ees1 == pytest.approx(r.delta_v1_magnitude, rel=1e-12)
+    assert r.ees2 == pytest.approx(r.delta_v2_magnitude, rel=1e-12)
+    assert (r.delta_yaw_rate1, r.delta_yaw_rate2) == (0.0, 0.0)
+    assert (r.body1_after.yaw_rate, r.body2_after.yaw_rate) == (0.5, 0.0)
+
+
+@pytest.mark.parametrize(("s", "t"), [(30.0, 2.0), (37.5, 3.0), (39.375, 3.5)])
+def test_a_braking_car_reaches_a_point_before_it_stops(s: float, t: float) -> None:
+    """A car braking from 20 m/s at 5 m/s² reaches each point before its stop at the closed form.
+
+    It stops at 4 s after 40 m: s = 20 t - 2.5 t², so 30 m at 2 s, 37.5 m at 3 s, 39.375 m at 3.5 s (past 2/3 of the stop, where a closed form 1.5 times
+    too long would fall after the stop and give "never"). ``time_at`` is the smallest float
+    with ``s_at >= s``.
+    """
+    leg = _leg(0.0, 20.0, -5.0, 30.0)
+    got = leg.time_at(s)
+    assert got == pytest.approx(t, abs=1e-12)
+    assert leg.s_at(got) >= s > leg.s_at(math.nextafter(got, 0.0))
+
+
+def test_the_event_root_of_a_concave_fall_is_found_from_the_far_side() -> None:
+    """g(t) = 1 - t⁸ on [0, 2]: the root 1 to 1e-12, returned from the side where g <= 0.
+
+    g is concave, so every secant (regula falsi) point lands where g > 0 and only the
+    bracket's low end moves; plain regula falsi then stalls with the high end at 2 (its
+    error shrinks by about 1 - 8/255 a step, far from 1e-12 in 100 steps). The
+    Illinois rule halves g(hi) when the same end moves twice running, which is what lets
+    the high end come in (``_root``'s docstring: within 1e-12 s of the crossing).
+    """
+    root = _root(lambda t: 1.0 - t**8, 0.0, 1.0, 2.0, -255.0)
+    assert 1.0 <= root <= 1.0 + 2e-12
