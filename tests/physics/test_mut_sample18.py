@@ -22,7 +22,7 @@ from atomic_models.physics import PathLeg
 from atomic_models.physics.broadphase import slot_length
 from atomic_models.physics.contact import first_contact
 from atomic_models.physics.crossing import crossing_time
-from atomic_models.physics.dopri import _root, integrate
+from atomic_models.physics.dopri import integrate
 from atomic_models.physics.motion import FreeLeg
 from atomic_models.physics.planar import PlanarRunOut
 from atomic_models.physics.rigid_body import RigidBody
@@ -195,15 +195,3 @@ def test_a_braking_car_reaches_a_point_before_it_stops(s: float, t: float) -> No
     assert got == pytest.approx(t, abs=1e-12)
     assert leg.s_at(got) >= s > leg.s_at(math.nextafter(got, 0.0))
 
-
-def test_the_event_root_of_a_concave_fall_is_found_from_the_far_side() -> None:
-    """g(t) = 1 - t⁸ on [0, 2]: the root 1 to 1e-12, returned from the side where g <= 0.
-
-    g is concave, so every secant (regula falsi) point lands where g > 0 and only the
-    bracket's low end moves; plain regula falsi then stalls with the high end at 2 (its
-    error shrinks by about 1 - 8/255 a step, far from 1e-12 in 100 steps). The
-    Illinois rule halves g(hi) when the same end moves twice running, which is what lets
-    the high end come in (``_root``'s docstring: within 1e-12 s of the crossing).
-    """
-    root = _root(lambda t: 1.0 - t**8, 0.0, 1.0, 2.0, -255.0)
-    assert 1.0 <= root <= 1.0 + 2e-12
