@@ -194,4 +194,3 @@ def test_a_braking_car_reaches_a_point_before_it_stops(s: float, t: float) -> No
     got = leg.time_at(s)
     assert got == pytest.approx(t, abs=1e-12)
     assert leg.s_at(got) >= s > leg.s_at(math.nextafter(got, 0.0))
-
