@@ -5,7 +5,10 @@ modules, round 5"); each test here pins the whole behaviour one of its survivors
 with the answer worked out in its docstring: the broad phase's slot length, a pose jump at
 the very end of a contact search, a gap held exactly on a threshold, the integrator's
 starting step for a system at rest, a run-out's refusal of a non-body, the state of a
-sliding car on a leg track, and the point-mass impact's EES and yaw.
+sliding car on a leg track, and the point-mass impact's EES and yaw. The second part is for
+draws 201-350: the secant step on a linear event, the paper's 1 m rule, legs' JSON,
+rectangles that only touch, a run-out's bounds at rest and on its closing slide, the
+kinetic energy, and the road user's PDOF.
 """
 
 from __future__ import annotations
@@ -22,9 +25,12 @@ from atomic_models.physics import PathLeg
 from atomic_models.physics.broadphase import slot_length
 from atomic_models.physics.contact import first_contact
 from atomic_models.physics.crossing import crossing_time
-from atomic_models.physics.dopri import integrate
-from atomic_models.physics.motion import FreeLeg
-from atomic_models.physics.planar import PlanarRunOut
+from atomic_models.physics.dopri import _root, integrate
+from atomic_models.physics.geometry import paper_check_collision
+from atomic_models.physics.motion import Departure, FreeLeg, StaticLeg
+from atomic_models.physics.penetration import overlap, signed_distance
+from atomic_models.physics.planar import ACCEL_MARGIN, PlanarRunOut
+from atomic_models.physics.planar_track import Trajectory, kinetic_energy
 from atomic_models.physics.rigid_body import RigidBody
 from atomic_models.physics.runout import RunOut, RunOutError
 from atomic_models.physics.tracks import LegTrack
@@ -194,3 +200,132 @@ def test_a_braking_car_reaches_a_point_before_it_stops(s: float, t: float) -> No
     got = leg.time_at(s)
     assert got == pytest.approx(t, abs=1e-12)
     assert leg.s_at(got) >= s > leg.s_at(math.nextafter(got, 0.0))
+
+
+# ---- draws 201-350 ----
+
+
+def test_the_event_root_of_a_linear_fall_is_the_secant_point_exactly() -> None:
+    """g(t) = 1 - t on [0, 3]: regula falsi's first point is the root, 3 - (-2)(3)/(-3) = 1.
+
+    Bisection would only come within 1e-12 of it (1 is not a dyadic fraction of 3).
+    """
+    assert _root(lambda t: 1.0 - t, 0.0, 1.0, 3.0, -2.0) == 1.0
+
+
+def test_the_papers_rule_is_centres_at_most_one_metre_apart() -> None:
+    """Table 2 of the paper: a collision when hypot(dx, dy) <= 1 m, anywhere on the map."""
+    assert paper_check_collision((10.0, 5.0), (10.6, 5.8))  # exactly 1.0 m (0.6, 0.8)
+    assert not paper_check_collision((10.0, 5.0), (10.6, 5.81))
+    assert paper_check_collision((-10.0, -5.0), (-10.5, -5.0))
+    assert not paper_check_collision((10.0, 0.0), (-10.0, 0.0))
+
+
+def test_a_static_leg_and_a_departure_in_json_whole() -> None:
+    """The schedule's forms of an obstacle and of a road user leaving the map."""
+    assert StaticLeg("wall", (3.0, 4.0, 90.0)).to_dict() == {
+        "leg": "static",
+        "vehicle": "wall",
+        "pose": [3.0, 4.0, 90.0],
+    }
+    assert Departure("car", 7.5).to_dict() == {"leg": "departure", "vehicle": "car", "t0": 7.5}
+
+
+def test_rectangles_that_only_touch_do_not_overlap() -> None:
+    """Two 4 m x 2 m boxes heading north, centres 2 m apart side by side: touching, 0 deep.
+
+    ``overlap``'s docstring: touching is 0 deep, so None; the signed distance is 0 (apart by
+    0), and 1/1024 m closer they overlap by exactly that much (powers of two: exact floats).
+    """
+    dims = (4.0, 2.0)
+    assert overlap((0.0, 0.0, 0.0), dims, (2.0, 0.0, 0.0), dims) is None
+    assert signed_distance((0.0, 0.0, 0.0), dims, (2.0, 0.0, 0.0), dims) == 0.0
+    found = overlap((0.0, 0.0, 0.0), dims, (2.0 - 2.0**-10, 0.0, 0.0), dims)
+    assert found is not None and found.depth == 2.0**-10
+
+
+def _planar(speed: float) -> PlanarRunOut:
+    return PlanarRunOut(start=RigidBody(1000.0, 1500.0, (0.0, 0.0), (0.0, speed), 0.0, 0.0))
+
+
+def test_a_planar_run_outs_acceleration_bound_is_mu_g_with_its_margin_then_0() -> None:
+    """The acceleration bound is μ g times 1 + margin while it moves, 0 from its rest on.
+
+    |ΣF| / m <= μ g: each tyre gives at most μ N and the loads sum to m g
+    (``accel_bound``'s docstring).
+    """
+    run = _planar(8.0)
+    mu_g = run.road_friction * run.gravity
+    assert run.accel_bound(0.0, 1.0) == mu_g * (1.0 + ACCEL_MARGIN)
+    assert run.accel_bound(math.nextafter(run.t_stop, 0.0), run.t_stop + 1.0) > 0.0
+    assert run.accel_bound(run.t_stop, run.t_stop + 1.0) == 0.0
+
+
+def test_the_kinetic_energy_of_a_translating_and_turning_body() -> None:
+    """½ m |v|² + ½ Iz w²: 1000 kg at (3, 4) m/s turning at 2 rad/s, Iz 1500: 12 500 + 3 000 J."""
+    body = RigidBody(1000.0, 1500.0, (0.0, 0.0), (0.0, 0.0), 0.0, 0.0)
+    assert kinetic_energy(body, 3.0, 4.0, 2.0) == 15500.0
+    assert kinetic_energy(body, 0.0, 0.0, -2.0) == 3000.0
+
+
+def test_the_closing_slides_bounds_hold_the_slide_and_are_0_at_rest() -> None:
+    """After the rest event at 2 s, the slide (closed form, 5 m/s, μ 0.7) bounds its own speed.
+
+    Law: the bound from t on is at least the speed at t (the slide's |v| = 5 - μ g τ, τ = t - 2);
+    at and after the stop both bounds are 0 (nothing moves).
+    """
+    start = RigidBody(1000.0, 1500.0, (0.0, 0.0), (5.0, 0.0), 90.0, 0.25)
+    tail = RunOut(start, road_friction=0.7, gravity=G)
+    e = kinetic_energy(start, 5.0, 0.0, 0.25)
+    track = Trajectory([0.0, 2.0], [2.0 * e, e], None, 2.0, tail)
+    for tau in (0.0, 0.25, 0.5, 0.625):  # 2 + tau - 2 == tau exactly
+        speed = math.hypot(*tail.velocity_at(tau))
+        assert speed > 0.0
+        assert track.speed_bound(2.0 + tau, start.mass) >= speed
+        assert track.speed_bound(2.0 + tau, start.mass) == tail.speed_bound(tau, math.inf)
+    assert track.t_stop == 2.0 + tail.t_stop
+    assert track.speed_bound(track.t_stop, start.mass) == 0.0
+    assert track.yaw_bound(track.t_stop, start.yaw_inertia) == 0.0
+    assert track.yaw_bound(track.t_stop + 3.0, start.yaw_inertia) == 0.0
+
+
+def test_a_pedestrian_hit_by_a_northbound_car_is_a_frontal_force_on_the_car() -> None:
+    """A northbound car hitting a walker takes the force from ahead; the walker from its right.
+
+    The car heads north (0°) at 10 m/s, so the impulse on it points south: its force comes
+    from straight ahead, PDOF 0° (SAE J224: 12 o'clock). The walker faces east (90°) and is
+    pushed north, by a force from the south, its right side: PDOF 90° (3 o'clock).
+    """
+    car = RigidBody(1500.0, 2500.0, (0.0, 0.0), (0.0, 10.0), 0.0, 0.0)
+    walker = RigidBody(75.0, 5.0, (0.0, 2.0), (0.0, 0.0), 90.0, 0.0)
+    r = point_mass_impact(car, walker, (0.0, 1.0))
+    assert r.pdof1_deg == pytest.approx(0.0, abs=1e-9) or r.pdof1_deg == pytest.approx(360.0)
+    assert r.clock1 == 12
+    assert r.pdof2_deg == pytest.approx(90.0, abs=1e-9)
+    assert r.clock2 == 3
+
+
+def test_the_event_time_is_scipys_on_the_same_steps() -> None:
+    """A damped pendulum from 1 rad, stopped where the angle falls through 0 (about 1.8 s).
+
+    The event is located on the interpolant of the step in which g changes sign; scipy's
+    ``solve_ivp`` (RK45, the same steps and the same order-4 interpolant, see
+    ``test_mut_dopri.py``) locates its terminal event on that step's interpolant too, so the
+    two times agree to rounding; the state there is scipy's ``y_events``.
+    """
+
+    def pendulum(t: float, y: Sequence[float]) -> list[float]:
+        return [y[1], -math.sin(y[0]) - 0.3 * y[1]]
+
+    def falls(t: float, y: Sequence[float]) -> float:
+        return y[0]
+
+    falls.terminal = True  # type: ignore[attr-defined]
+    falls.direction = -1.0  # type: ignore[attr-defined]
+    sol, t_event, y_event = integrate(pendulum, [1.0, 0.0], 10.0, 1e-6, 1e-9, lambda y: y[0])
+    ref = solve_ivp(
+        pendulum, (0.0, 10.0), [1.0, 0.0], method="RK45", rtol=1e-6, atol=1e-9, events=falls
+    )
+    assert t_event is not None and len(sol.ts) > 4  # several steps before the event
+    assert t_event == pytest.approx(float(ref.t_events[0][0]), abs=1e-10)
+    np.testing.assert_allclose(y_event, ref.y_events[0][0], atol=1e-9)
