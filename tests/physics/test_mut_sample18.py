@@ -22,18 +22,19 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from atomic_models.physics import PathLeg
-from atomic_models.physics.broadphase import slot_length
-from atomic_models.physics.contact import first_contact
-from atomic_models.physics.crossing import crossing_time
+from atomic_models.physics.broadphase import SweptCircles, slot_length
+from atomic_models.physics.contact import Feature, first_contact
+from atomic_models.physics.crossing import _h_at, crossing_time
 from atomic_models.physics.dopri import _root, integrate
 from atomic_models.physics.geometry import paper_check_collision
 from atomic_models.physics.motion import Departure, FreeLeg, StaticLeg
 from atomic_models.physics.penetration import overlap, signed_distance
 from atomic_models.physics.planar import ACCEL_MARGIN, PlanarRunOut
-from atomic_models.physics.planar_track import Trajectory, kinetic_energy
+from atomic_models.physics.planar_track import SPEED_MARGIN, Trajectory, kinetic_energy
 from atomic_models.physics.rigid_body import RigidBody
 from atomic_models.physics.runout import RunOut, RunOutError
 from atomic_models.physics.tracks import LegTrack
+from atomic_models.physics.tyres import BrakeState
 from atomic_models.physics.vru_impact import point_mass_impact
 from coupled_models import DEMO_SCENARIO, load_scenario
 from devs_crash import INFINITY
@@ -57,6 +58,7 @@ class Corner:
     """
 
     t_jump: float
+    bound: float = 0.0  # a true bound on each side of the jump, however loose
     length: float = 4.0
     width: float = 2.0
 
@@ -64,7 +66,7 @@ class Corner:
         return (10.0 if t >= self.t_jump else 0.0, 0.0, 90.0)
 
     def speed_bound(self, t0: float, t1: float) -> float:
-        return 0.0
+        return self.bound
 
 
 @attrs.frozen
@@ -93,6 +95,18 @@ def test_a_jump_at_the_last_instant_searched_is_a_contact_there(t1: float) -> No
     assert found is not None
     assert found.t == 1.0 and found.t_touch == 1.0
     assert first_contact(Corner(1.0), Parked(), 0.0, math.nextafter(1.0, 0.0), jumps=[1.0]) is None
+
+
+def test_a_jump_into_contact_is_reported_at_the_jump_with_a_loose_bound_before_it() -> None:
+    """A jump into contact is reported at the jump even when the piece before it is searched.
+
+    With a (true but loose) 20 km/s bound the piece before the jump is searched window by
+    window up to the float just before 1 s; the overlap the jump makes is still reported at
+    1.0, its first instant, not inside the last window before it.
+    """
+    found = first_contact(Corner(1.0, bound=20000.0), Parked(), 0.0, 1.5, jumps=[1.0])
+    assert found is not None
+    assert (found.t, found.t_touch) == (1.0, 1.0)
 
 
 def _leg(s0: float, v0: float, a: float, v_limit: float) -> PathLeg:
@@ -186,6 +200,8 @@ def test_a_point_mass_impact_gives_each_body_its_delta_v_as_ees_and_no_yaw() -> 
     assert r.ees2 == pytest.approx(r.delta_v2_magnitude, rel=1e-12)
     assert (r.delta_yaw_rate1, r.delta_yaw_rate2) == (0.0, 0.0)
     assert (r.body1_after.yaw_rate, r.body2_after.yaw_rate) == (0.5, 0.0)
+    assert r.delta_v1 == pytest.approx((-800.0 / 2080.0, 0.0), abs=1e-12)
+    assert r.delta_v2 == pytest.approx((20000.0 / 2080.0, 0.0), abs=1e-12)
 
 
 @pytest.mark.parametrize(("s", "t"), [(30.0, 2.0), (37.5, 3.0), (39.375, 3.5)])
@@ -329,3 +345,160 @@ def test_the_event_time_is_scipys_on_the_same_steps() -> None:
     assert t_event is not None and len(sol.ts) > 4  # several steps before the event
     assert t_event == pytest.approx(float(ref.t_events[0][0]), abs=1e-10)
     np.testing.assert_allclose(y_event, ref.y_events[0][0], atol=1e-9)
+
+
+# ---- draws 351-500 ----
+
+
+def test_a_graze_a_tenth_of_tol_long_inside_a_window_is_found() -> None:
+    """A 2 m box sliding east at 40 m/s past a parked one, overlapping it by 1 mm sideways.
+
+    They overlap while |x_b| < 2: t in [0.95, 1.05] s, a tenth of tol = 1 s. The search (a
+    loose 50 m/s bound) steps to 0.76 s, then searches the window [0.76, 1.26], apart at both
+    ends, and its bisection must find the touch inside (``first_contact``'s docstring: only a
+    touch shorter than about tol / 16 may be missed).
+    """
+
+    @attrs.frozen
+    class East:
+        length: float = 2.0
+        width: float = 2.0
+
+        def pose_at(self, t: float) -> tuple[float, float, float]:
+            return (-40.0 + 40.0 * t, 1.999, 0.0)
+
+        def speed_bound(self, t0: float, t1: float) -> float:
+            return 50.0
+
+    @attrs.frozen
+    class Still:
+        length: float = 2.0
+        width: float = 2.0
+
+        def pose_at(self, t: float) -> tuple[float, float, float]:
+            return (0.0, 0.0, 0.0)
+
+        def speed_bound(self, t0: float, t1: float) -> float:
+            return 0.0
+
+    found = first_contact(East(), Still(), 0.0, 10.0, tol=1.0)
+    assert found is not None
+    assert found.t <= 0.95 <= found.t_touch <= 1.05
+    assert found.t_touch - found.t <= 1.0
+
+
+def _box(length: float, width: float, x: float, y: float, heading: float) -> Parked:
+    @attrs.frozen
+    class Box(Parked):
+        def pose_at(self, t: float) -> tuple[float, float, float]:
+            return (x, y, heading)
+
+    return Box(length, width)
+
+
+@pytest.mark.parametrize("side", ["front", "flank"])
+def test_a_turned_cars_corner_in_the_other_is_a_vertex_of_the_first(side: str) -> None:
+    """a, turned 45°, pokes one corner into b (4 m x 2 m, heading 0): vertex of a, edge of b.
+
+    With k = sqrt(1/2), a corner of a (half length 1, half width w) sits at its centre +
+    k (i + w j, i - w j), i, j = ±1. "front": a is 2.5 m wide (w = 1.25); its lowest corner,
+    (0.25 k, -2.25 k) from the centre, is 0.01 m into b's front edge (y = 2) at x = 0.
+    "flank": a is 1.5 m wide (w = 0.75); its leftmost corner, (-1.75 k, -0.25 k), is 1e-10 m
+    (under the 1e-9 m inside allowance) into b's right side (x = 1) at y = 0. In both no
+    other corner of a is in b and no corner of b is in a.
+    """
+    k = math.sqrt(0.5)
+    if side == "front":
+        width, x, y = 2.5, -0.25 * k, 2.0 - 0.01 + 2.25 * k
+    else:
+        width, x, y = 1.5, 1.0 - 1e-10 + 1.75 * k, 0.25 * k
+    a = _box(2.0, width, x, y, 45.0)
+    found = first_contact(a, _box(4.0, 2.0, 0.0, 0.0, 0.0), 0.0, 1.0)
+    assert found is not None and found.t == 0.0
+    assert (found.feature_a, found.feature_b) == (Feature.VERTEX, Feature.EDGE)
+
+
+def test_the_broad_phase_covers_the_horizon_and_meets_only_circles_that_meet() -> None:
+    """Slots of 0.5 s up to a 10 s horizon: a slot at 9 s exists and holds the parked pair.
+
+    Two boxes parked side by side meet in every slot; one 100 m north of the first, level
+    with it in x, meets it in none (the circles are 100 m apart; reach about 2.2 m).
+    """
+    from atomic_models.physics.motion import StaticLeg
+
+    legs = {
+        "a": StaticLeg("a", (0.0, 0.0, 0.0)),
+        "b": StaticLeg("b", (1.5, 0.0, 0.0)),
+        "c": StaticLeg("c", (0.0, 100.0, 0.0)),
+    }
+    sweeps = SweptCircles({v: math.hypot(2.0, 1.0) for v in legs}, 10.0, 0.5)
+    sweeps.refresh(legs)
+    assert sweeps.times[-1] >= 10.0 + 0.5
+    (row,) = sweeps.overlaps([sweeps.index["a"]], 9.0)
+    assert row.shape[1] >= 2  # the slots holding 9 s and 9.5 s at least
+    assert row[sweeps.index["b"]].all()
+    assert not row[sweeps.index["c"]].any()
+
+
+@pytest.mark.parametrize(
+    ("vf", "s_leader", "threshold"),
+    [
+        (10.9, 74.4, 6.2),
+        (20.1, 82.6, 1.9),
+        (8.8, 83.5, 13.2),
+        (18.1, 94.1, 10.4),
+        (12.5, 23.1, 13.1),
+    ],
+)
+def test_the_crossing_is_reported_once_h_has_changed_sign(
+    vf: float, s_leader: float, threshold: float
+) -> None:
+    """A follower at vf towards a car at rest: at the reported time h is past the threshold.
+
+    These cases (found by a seeded search) have h a few 1e-15 above 0 at the root's float;
+    ``_past``'s docstring: the root is nudged until h has changed sign, so an observer told
+    at t sees the threshold crossed.
+    """
+    f = PathLeg("car", 0.0, ROUTE, 0.0, vf, 0.0, 40.0)
+    lead = PathLeg("car", 0.0, ROUTE, s_leader, 0.0, 0.0, 40.0)
+    cond = (1.0, threshold, 0.0)
+    t = crossing_time(f, lead, 4.0, cond, 0.0)
+    assert t == pytest.approx((s_leader - 4.0 - threshold) / vf, rel=1e-12)
+    assert _h_at(f, lead, 4.0, cond, t) < 0.0
+
+
+def test_a_car_with_only_its_front_wheels_locked_slides_straight() -> None:
+    """Front wheels locked, rear rolling, sliding straight ahead: by symmetry no yaw at all.
+
+    The two front wheels brake alike, so their forces are mirror images about the axis and
+    the car keeps its heading (a front wheel braked like a rear one would make it turn).
+    """
+    body = RigidBody(1500.0, 2500.0, (0.0, 0.0), (0.0, 15.0), 0.0, 0.0)
+    run = PlanarRunOut(start=body, brakes=(BrakeState.LOCKED, BrakeState.FREE))
+    for t in (0.5, 1.0, 2.0):
+        x, _, h = run.pose_at(t)
+        assert abs(x) < 1e-9 and (h < 1e-9 or h > 360.0 - 1e-9)
+        assert abs(run.yaw_rate_at(t)) < 1e-9
+
+
+def test_a_trajectorys_speed_bound_is_the_largest_energy_ahead_with_its_margin() -> None:
+    """A trajectory's speed bound is sqrt(2 E / m) with E the largest energy ahead.
+
+    E is the largest node energy from the start node of the step holding t on, the slide's
+    own start counted, times the margin (1 + SPEED_MARGIN)² (``Trajectory``'s suffix): 8000 J
+    in the first step, 2000 J in the third.
+    """
+    start = RigidBody(1000.0, 1500.0, (0.0, 0.0), (1.0, 0.0), 90.0, 0.0)
+    tail = RunOut(start, road_friction=0.7, gravity=G)
+    track = Trajectory([0.0, 1.0, 2.0, 3.0], [5000.0, 8000.0, 2000.0, 500.0], None, 3.0, tail)
+    m2 = (1.0 + SPEED_MARGIN) ** 2
+    assert track.speed_bound(0.5, 1000.0) == pytest.approx(math.sqrt(2 * 8000.0 * m2 / 1000.0))
+    assert track.speed_bound(2.5, 1000.0) == pytest.approx(math.sqrt(2 * 2000.0 * m2 / 1000.0))
+
+
+def test_a_slow_slide_still_decelerates_at_mu_g() -> None:
+    """0.8 m/s sliding: the closed form decelerates at μ g until it stops at 0.8 / (μ g) s."""
+    body = RigidBody(1000.0, 1500.0, (0.0, 0.0), (0.8, 0.0), 90.0, 0.0)
+    run = RunOut(body, road_friction=0.7, gravity=G)
+    assert run.accel_bound(0.0, 0.1) == 0.7 * G
+    assert run.accel_bound(run.t_translation, 1.0) == 0.0
