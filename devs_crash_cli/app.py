@@ -36,6 +36,13 @@ COMMAND_MODULES = (
 )
 """Modules that add commands to ``app`` when imported (a missing one is skipped)."""
 
+# The command modules register each command with a call after its function,
+# ``app.command()(demo)`` or ``app.command("export-xosc")(export_xosc)``, never with the
+# ``@app.command()`` decorator: mutmut 3.10 skips every decorated function ("ignore decorated
+# functions" in its file_mutation.py), so a decorated command body would never be measured.
+# The registration order is the order of ``--help``. tests/cli/test_cli_registration.py
+# keeps it so.
+
 
 class UsageProblem(Exception):
     """Bad input found by a command itself (a path, a value): exit code 2."""

@@ -13,6 +13,8 @@ from .app import UsageProblem, app
 from .checks import output_folder
 from .commands_run import summary_lines
 
+# Each command is a plain function registered after it with ``app.command()(f)``, not
+# decorated: mutmut never mutates a decorated function (see ``app.py``).
 __all__: list[str] = []
 
 
@@ -23,7 +25,6 @@ def _folder(path: Path) -> Path:
     return path
 
 
-@app.command("export-xosc")
 def export_xosc(
     scenario: Annotated[Path, typer.Argument(help="Scenario file (TOML).")],
     output: Annotated[
@@ -39,7 +40,9 @@ def export_xosc(
     typer.echo(f"wrote {xodr_path}")
 
 
-@app.command("import-xosc")
+app.command("export-xosc")(export_xosc)
+
+
 def import_xosc(
     file: Annotated[Path, typer.Argument(help="OpenSCENARIO file (.xosc).")],
     output: Annotated[
@@ -62,7 +65,9 @@ def import_xosc(
             typer.echo(line)
 
 
-@app.command("check-xosc")
+app.command("import-xosc")(import_xosc)
+
+
 def check_xosc(
     file: Annotated[
         Path, typer.Argument(help="An OpenSCENARIO (.xosc) or OpenDRIVE (.xodr) file.")
@@ -81,3 +86,6 @@ def check_xosc(
     if findings:
         raise UsageProblem(f"{file}: {len(findings)} finding(s)")
     typer.echo(f"{file}: no issues")
+
+
+app.command("check-xosc")(check_xosc)

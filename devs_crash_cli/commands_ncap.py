@@ -17,6 +17,8 @@ from .app import UsageProblem, app
 from .ncap_tap import run_ccftap, tap_lines
 from .ncap_vru import VRU_MATRICES, run_vru_matrix, vru_table_lines
 
+# Each command is a plain function registered after it with ``app.command()(f)``, not
+# decorated: mutmut never mutates a decorated function (see ``app.py``).
 __all__ = ["MATRICES", "closed_form_closing_kmh", "matrix_points", "run_matrix", "table_lines"]
 
 START_TTC = 4.0
@@ -148,7 +150,6 @@ def table_lines(rows: list[dict[str, Any]]) -> list[str]:
     return lines
 
 
-@app.command()
 def ncap(
     tests: Annotated[
         list[str] | None,
@@ -203,3 +204,6 @@ def ncap(
     )
     for line in lines:
         typer.echo(line)
+
+
+app.command()(ncap)

@@ -15,6 +15,8 @@ from devs_crash import ENGINES
 from .app import UsageProblem, app
 from .checks import output_file
 
+# Each command is a plain function registered after it with ``app.command()(f)``, not
+# decorated: mutmut never mutates a decorated function (see ``app.py``).
 __all__ = ["table_lines"]
 
 
@@ -75,7 +77,6 @@ def _plot_gap(
     plot_gap(runs, out)
 
 
-@app.command()
 def paper(
     table: Annotated[
         int | None, typer.Option("--table", "-t", help="5 or 6 (default: both tables).")
@@ -132,3 +133,6 @@ def paper(
         # Not typer.Exit(1): with standalone_mode=False click *returns* that code, and
         # app.main() does not look at the return value, so the 1 would be lost.
         raise SystemExit(1)
+
+
+app.command()(paper)

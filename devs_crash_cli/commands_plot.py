@@ -10,10 +10,11 @@ import typer
 from .app import UsageProblem, app
 from .checks import distinct, input_file, output_file, output_folder
 
+# Each command is a plain function registered after it with ``app.command()(f)``, not
+# decorated: mutmut never mutates a decorated function (see ``app.py``).
 __all__ = ["export", "plot"]
 
 
-@app.command()
 def plot(
     runs: Annotated[
         list[Path], typer.Argument(help="Run files (.json); several overlay their gaps.")
@@ -35,7 +36,9 @@ def plot(
         typer.echo(f"wrote {path}")
 
 
-@app.command()
+app.command()(plot)
+
+
 def export(
     run: Annotated[Path, typer.Argument(help="Run file (.json).")],
     gif: Annotated[Path | None, typer.Option("--gif", help="GIF to write (Pillow).")] = None,
@@ -81,3 +84,6 @@ def export(
             part.unlink(missing_ok=True)
     for _, path, _ in parts:
         typer.echo(f"wrote {path} ({n} frames at {fps} fps)")
+
+
+app.command()(export)

@@ -13,6 +13,8 @@ from devs_crash import atomic_write_text
 
 from .app import UsageProblem, app
 
+# Each command is a plain function registered after it with ``app.command()(f)``, not
+# decorated: mutmut never mutates a decorated function (see ``app.py``).
 __all__ = ["reconstruct"]
 
 
@@ -62,7 +64,6 @@ def _writable(path: Path, option: str) -> Path:
     return path
 
 
-@app.command()
 def reconstruct(
     case_path: Annotated[
         Path, typer.Argument(metavar="CASE.toml", help="Reconstruction case file (TOML).")
@@ -133,6 +134,9 @@ def reconstruct(
         typer.echo(f"wrote {plot}")
     typer.echo(f"wrote {output}")
     typer.echo(f"wrote {run_output} (devs-crash replay {run_output})")
+
+
+app.command()(reconstruct)
 
 
 def summary(report: dict[str, Any]) -> list[str]:

@@ -12,10 +12,11 @@ from animation import load_run, write_replay
 from .app import app
 from .checks import distinct, input_file, output_file
 
+# Each command is a plain function registered after it with ``app.command()(f)``, not
+# decorated: mutmut never mutates a decorated function (see ``app.py``).
 __all__ = ["replay"]
 
 
-@app.command()
 def replay(
     run_file: Annotated[Path, typer.Argument(help="A run file (devs-crash run/demo -o RUN.json).")],
     output: Annotated[Path, typer.Option("--output", "-o", help="The HTML file to write.")] = Path(
@@ -39,3 +40,6 @@ def replay(
     size = path.stat().st_size / 1024
     view = "3D (three.js) with 2D fallback" if three_d else "2D"
     typer.echo(f"wrote {path} ({size:.0f} KiB, {view}); open it in a browser")
+
+
+app.command()(replay)

@@ -16,6 +16,8 @@ from maps import OPEN_ROAD, list_maps, load_map
 from .app import UsageProblem, app
 from .checks import FRAME_BYTES, FRAME_LIMIT, check_size, distinct, input_file, output_file
 
+# Each command is a plain function registered after it with ``app.command()(f)``, not
+# decorated: mutmut never mutates a decorated function (see ``app.py``).
 __all__ = ["check_frames", "frame_count", "overlap_warnings", "parse_sets", "summary_lines"]
 
 EngineOpt = Annotated[str, typer.Option("--engine", "-e", help="simpy (default) or reference.")]
@@ -185,7 +187,6 @@ def _run_and_write(
     typer.echo(f"wrote {output}")
 
 
-@app.command()
 def demo(
     output: Annotated[Path, typer.Option("--output", "-o", help="Run file to write.")] = Path(
         "demo_run.json"
@@ -199,7 +200,9 @@ def demo(
     _run_and_write(DEMO_SCENARIO, parse_sets(sets), output, engine, schedule, yes)
 
 
-@app.command()
+app.command()(demo)
+
+
 def run(
     scenario: Annotated[Path, typer.Argument(help="Scenario file (TOML).")],
     output: Annotated[Path, typer.Option("--output", "-o", help="Run file to write.")] = Path(
@@ -214,7 +217,9 @@ def run(
     _run_and_write(scenario, parse_sets(sets), output, engine, schedule, yes)
 
 
-@app.command()
+app.command()(run)
+
+
 def validate(
     path: Annotated[
         Path, typer.Argument(help="A scenario (.toml), map (.txt) or run file (.json).")
@@ -244,7 +249,9 @@ def validate(
         )
 
 
-@app.command()
+app.command()(validate)
+
+
 def vehicles(
     vehicle_id: Annotated[str | None, typer.Argument(help="Show one vehicle.")] = None,
     catalog: Annotated[Path | None, typer.Option(help="A catalog CSV of your own.")] = None,
@@ -270,7 +277,9 @@ def vehicles(
         )
 
 
-@app.command(name="maps")
+app.command()(vehicles)
+
+
 def maps_command(name: Annotated[str | None, typer.Argument(help="Show one map.")] = None) -> None:
     """List the map repository (or show one map's routes, lights and stop lines)."""
     if name is None:
@@ -302,3 +311,6 @@ def maps_command(name: Annotated[str | None, typer.Argument(help="Show one map."
             sort_keys=True,
         )
     )
+
+
+app.command(name="maps")(maps_command)

@@ -14,6 +14,8 @@ from devs_crash import ENGINES
 from .app import UsageProblem, app
 from .checks import POINT_BYTES, POINT_LIMIT, check_size, distinct, input_file, output_file
 
+# Each command is a plain function registered after it with ``app.command()(f)``, not
+# decorated: mutmut never mutates a decorated function (see ``app.py``).
 __all__ = ["sweep", "sweep_plot"]
 
 
@@ -60,7 +62,6 @@ class _Progress:
             self.bar.stop()
 
 
-@app.command()
 def sweep(
     scenario: Annotated[Path, typer.Argument(help="Scenario file (TOML), or 'demo'.")],
     grid: Annotated[
@@ -168,7 +169,9 @@ def sweep(
         typer.echo(f"wrote {plot}")
 
 
-@app.command(name="sweep-plot")
+app.command()(sweep)
+
+
 def sweep_plot(
     results: Annotated[Path, typer.Argument(help="A sweep's results CSV.")],
     x: Annotated[
@@ -192,3 +195,6 @@ def sweep_plot(
         raise UsageProblem(f"{results}: a collision map needs two swept keys (found {len(keys)})")
     plot_collision_map(rows, x or keys[0], y or keys[1], output)
     typer.echo(f"wrote {output}")
+
+
+app.command(name="sweep-plot")(sweep_plot)

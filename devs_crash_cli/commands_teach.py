@@ -15,6 +15,8 @@ from devs_crash.teach import write_teaching_page
 from .app import UsageProblem, app
 from .commands_trace import load_model
 
+# Each command is a plain function registered after it with ``app.command()(f)``, not
+# decorated: mutmut never mutates a decorated function (see ``app.py``).
 __all__ = ["Formalism", "teach"]
 
 
@@ -26,7 +28,6 @@ class Formalism(enum.StrEnum):
     classic = "classic"
 
 
-@app.command()
 def teach(
     model: Annotated[str, typer.Argument(help="MODULE:FACTORY, e.g. examples.gpt:GPT.")],
     out: Annotated[Path, typer.Option("--out", "-o", help="The HTML page to write.")],
@@ -89,3 +90,6 @@ def teach(
         for r in runs
     )
     typer.echo(f"wrote {out} ({counts})")
+
+
+app.command()(teach)

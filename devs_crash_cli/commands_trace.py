@@ -14,6 +14,8 @@ from devs_crash import ENGINE_NAMES, Model, simulate
 
 from .app import UsageProblem, app
 
+# Each command is a plain function registered after it with ``app.command()(f)``, not
+# decorated: mutmut never mutates a decorated function (see ``app.py``).
 __all__ = ["load_model", "trace"]
 
 
@@ -59,7 +61,6 @@ def load_model(spec: str) -> Model:
     return model
 
 
-@app.command()
 def trace(
     model: Annotated[str, typer.Argument(help="MODULE:FACTORY, e.g. examples.gpt:GPT.")],
     until: Annotated[
@@ -81,3 +82,6 @@ def trace(
     if until == math.inf and max_transitions is None:
         raise UsageProblem("give --until or --max-transitions: a model need not stop by itself")
     simulate(load_model(model), until, engine, classic, max_transitions=max_transitions, trace=True)
+
+
+app.command()(trace)
