@@ -100,7 +100,29 @@ TARGETS = {
             ),
             0.8,
         ),
-        Target("cli", ("devs_crash_cli/*.py",), ("tests/cli",), 0.8),
+        # The command bodies (round 4: registered by a call, so mutmut mutates them) are also
+        # reached in-process by their own areas' tests: plot / export (tests/replay/test_plots.py,
+        # test_export.py), replay (test_replay.py), export-xosc / import-xosc / check-xosc
+        # (tests/interop), trace and teach (tests/kernel), paper and ncap (tests/scenario);
+        # 42 s together on an idle core. Left out: the browser tests, and
+        # tests/reconstruction/test_cli_reconstruct.py (its fits take minutes per test).
+        Target(
+            "cli",
+            ("devs_crash_cli/*.py",),
+            (
+                "tests/cli",
+                "tests/replay/test_plots.py",
+                "tests/replay/test_export.py",
+                "tests/replay/test_replay.py",
+                "tests/interop/test_interop_import.py",
+                "tests/interop/test_interop_export.py",
+                "tests/kernel/test_kernel_trace.py",
+                "tests/kernel/test_teach_page.py",
+                "tests/scenario/test_paper.py",
+                "tests/scenario/test_ncap.py",
+            ),
+            0.8,
+        ),
         Target(
             "replay_js",
             ("animation/static/timeline.js", "animation/static/collision.js:1-77"),
