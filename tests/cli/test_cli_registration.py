@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import ast
+import subprocess
+import sys
 from pathlib import Path
 
 import typer.main
@@ -62,13 +64,30 @@ def test_every_command_is_registered_once_by_a_call_in_help_order() -> None:
     assert [name for name, _ in _registrations()] == list(COMMANDS)
 
 
-def test_the_cli_lists_all_its_commands_in_order() -> None:
-    """Rule: the typer app (what ``--help`` lists) has the 18 commands, in registration order."""
+def test_the_cli_lists_all_its_commands() -> None:
+    """Rule: the typer app (what ``--help`` lists) has the 18 commands, each the function registered."""
     _register()
     group = typer.main.get_command(app)
     assert isinstance(group, typer.core.TyperGroup)
-    assert list(group.commands) == list(COMMANDS)
+    assert sorted(group.commands) == sorted(COMMANDS)
     registered = dict(_registrations())
     for name, command in group.commands.items():
         assert command.callback is not None
         assert command.callback.__name__ == registered[name]
+
+
+def test_a_fresh_cli_lists_them_in_help_order() -> None:
+    """Rule: ``main()`` imports the command modules in order, so a fresh process lists the help's order.
+
+    In a child process: in this one, other tests may have imported a command module first.
+    """
+    code = (
+        "import typer.main\n"
+        "from devs_crash_cli.app import _register, app\n"
+        "_register()\n"
+        "print(' '.join(typer.main.get_command(app).commands))\n"
+    )
+    listed = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout
+    assert listed.split() == list(COMMANDS)
