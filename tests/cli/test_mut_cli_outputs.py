@@ -1,0 +1,226 @@
+"""The command bodies that write files (round 4): plot, export, replay, sweep, teach, ncap, validate.
+
+In-process (``main([...])``), so mutmut maps each test to the command it runs. The refusals
+are compared whole (the checks' documented messages, devs_crash_cli/checks.py), with exit 2.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import signal
+import sys
+from pathlib import Path
+
+import matplotlib
+import pytest
+
+import devs_crash_cli.commands_sweep
+from devs_crash_cli import main
+
+ROOT = Path(__file__).resolve().parents[2]
+SPEEDS = ["--grid", "vehicles.gv80.speed_kmh=50,60"]
+
+
+@pytest.fixture(scope="module")
+def demo_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The demo's run file (the paper's intersection crash)."""
+    path = tmp_path_factory.mktemp("run") / "demo.json"
+    assert main(["demo", "-o", str(path)]) == 0
+    return path
+
+
+def _refused(argv: list[str], message: str, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(argv) == 2
+    assert capsys.readouterr().err == f"devs-crash: error: {message}\n"
+
+
+def test_plot_and_validate_name_a_missing_run_file(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule (checks.input_file): what the file is, its path, 'no such file'."""
+    none = tmp_path / "none.json"
+    _refused(["plot", str(none)], f"run file '{none}': no such file", capsys)
+    _refused(["validate", str(none)], f"file '{none}': no such file", capsys)
+
+
+def test_export_refuses_its_run_as_the_gif_and_a_bad_mp4_name(
+    tmp_path: Path, demo_run: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule (checks.distinct, output_file): an output may not be the input; names by option."""
+    run = tmp_path / "run.gif"  # a run file named like a GIF
+    run.write_bytes(demo_run.read_bytes())
+    _refused(
+        ["export", str(run), "--gif", str(run)],
+        f"--gif {run}: the same file as RUN; give each a different name",
+        capsys,
+    )
+    avi = tmp_path / "a.avi"
+    _refused(
+        ["export", str(demo_run), "--mp4", str(avi)],
+        f"--mp4 {avi}: the file name must end in .mp4",
+        capsys,
+    )
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.gif"]
+
+
+def test_export_needs_ffmpeg_only_for_an_mp4(
+    tmp_path: Path,
+    demo_run: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """Rule: without ffmpeg a GIF is still written and an MP4 refused with the install help.
+
+    ffmpeg made absent the way a user does: matplotlib's ``animation.ffmpeg_path`` naming a
+    program that is not on PATH.
+    """
+    from animation.export import FFMPEG_HELP
+
+    monkeypatch.setitem(matplotlib.rcParams, "animation.ffmpeg_path", "no-such-ffmpeg-here")
+    gif = tmp_path / "a.gif"
+    argv = ["export", str(demo_run), "--fps", "1", "--dpi", "20"]
+    assert main([*argv, "--gif", str(gif)]) == 0
+    assert re.fullmatch(
+        rf"wrote {re.escape(str(gif))} \(\d+ frames at 1 fps\)\n", capsys.readouterr().out
+    )
+    assert gif.read_bytes()[:6] == b"GIF89a"
+    _refused([*argv, "--mp4", str(tmp_path / "a.mp4")], FFMPEG_HELP, capsys)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.gif"]
+
+
+def test_replay_says_what_it_wrote_2d_and_3d(
+    tmp_path: Path, demo_run: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule: the page's size in KiB (1024 bytes, rounded) and its view; the run may not be the page."""
+    for flag, view in (([], "2D"), (["--3d"], "3D (three.js) with 2D fallback")):
+        out = tmp_path / f"r{len(flag)}.html"
+        assert main(["replay", str(demo_run), "-o", str(out), *flag]) == 0
+        kib = f"{out.stat().st_size / 1024:.0f}"
+        assert capsys.readouterr().out == (
+            f"wrote {out} ({kib} KiB, {view}); open it in a browser\n"
+        )
+    assert main(["replay", str(demo_run), "-o", str(tmp_path / "r0.html")]) == 0
+    sizes = {p.stat().st_size for p in tmp_path.glob("r*.html")}
+    assert len(sizes) == 2 and min(sizes) > 1025 * 10  # 3D embeds three.js: a different size
+    run = tmp_path / "run.html"
+    run.write_bytes(demo_run.read_bytes())
+    _refused(
+        ["replay", str(run), "-o", str(run)],
+        f"--output {run}: the same file as RUN_FILE; give each a different name",
+        capsys,
+    )
+
+
+def test_teach_draws_only_the_levels_asked(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule: ``--depth 0`` draws the root alone; no depth draws its components' boxes too."""
+    monkeypatch.chdir(ROOT)
+    shallow, whole = tmp_path / "d0.html", tmp_path / "all.html"
+    assert main(["teach", "examples.gpt:GPT", "-u", "5", "--depth", "0", "-o", str(shallow)]) == 0
+    assert main(["teach", "examples.gpt:GPT", "-u", "5", "-o", str(whole)]) == 0
+    box = '<g class="box atomic depth-1" data-path="gpt.gen">'
+    assert box not in shallow.read_text(encoding="utf-8")
+    assert box in whole.read_text(encoding="utf-8")
+
+
+def test_trace_refusal_whole(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule: no end time and no transition limit: exit 2, the whole reason."""
+    monkeypatch.chdir(ROOT)
+    message = "give --until or --max-transitions: a model need not stop by itself"
+    _refused(["trace", "examples.gpt:GPT"], message, capsys)
+
+
+def test_ncap_aeb_reaches_the_vru_matrix(capsys: pytest.CaptureFixture[str]) -> None:
+    """Known answer: CPNA with AEB avoids the 20 km/h point the no-AEB run hits at 2.704 s."""
+    assert main(["ncap", "cpna", "--aeb"]) == 0
+    on = capsys.readouterr().out.splitlines()
+    assert on[1].split() == ["cpna", "on", "20", "5", "25", "-", "avoided", "-", "20.0"]
+    assert main(["ncap", "cpna"]) == 0
+    off = capsys.readouterr().out.splitlines()
+    assert off[1].split() == ["cpna", "off", "20", "5", "25", "2.704", "20.0", "25.0", "20.0"]
+
+
+def test_sweep_without_pyarrow_refuses_parquet(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule: ``--parquet`` needs pyarrow; without it, exit 2 naming the file and the fix.
+
+    pyarrow made absent the way Python sees a missing module (``sys.modules[name] = None``).
+    """
+    monkeypatch.setitem(sys.modules, "pyarrow", None)
+    out, pq = tmp_path / "s.csv", tmp_path / "s.parquet"
+    argv = ["sweep", "demo", *SPEEDS, "-o", str(out), "--parquet", str(pq), "--workers", "1"]
+    _refused(argv, f"--parquet {pq}: needs pyarrow (pip install pyarrow)", capsys)
+    assert list(tmp_path.iterdir()) == []
+
+
+class _StoppedProgress(devs_crash_cli.commands_sweep._Progress):
+    """The real progress lines, with a real SIGTERM to this process after the first chunk."""
+
+    def __call__(self, done: int, total: int) -> None:
+        super().__call__(done, total)
+        if done:
+            os.kill(os.getpid(), signal.SIGTERM)  # main()'s handler raises Interrupted here
+
+
+def test_an_interrupted_sweep_says_so_on_stderr(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule: SIGTERM: exit 143; stderr says how many chunks are kept and how to resume."""
+    monkeypatch.setattr(devs_crash_cli.commands_sweep, "_Progress", _StoppedProgress)
+    out = tmp_path / "s.csv"
+    argv = ["sweep", "demo", *SPEEDS, "-o", str(out), "--workers", "1", "--chunk-size", "1"]
+    assert main(argv) == 143
+    captured = capsys.readouterr()
+    assert captured.out == "swept 0/2 points\nswept 1/2 points\n"
+    assert captured.err == (
+        f"devs-crash: sweep interrupted: 1 of 2 chunks kept in {out}.parts; rerun with --resume\n"
+        "devs-crash: interrupted (SIGTERM); nothing half-written was left\n"
+    )
+
+
+def test_sweep_plot_needs_both_keys_of_a_one_key_sweep(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule: a one-key CSV with only ``--x``: still two keys missing one, exit 2 (not a crash)."""
+    csv = tmp_path / "one.csv"
+    assert main(["sweep", "demo", *SPEEDS, "-o", str(csv), "--workers", "1"]) == 0
+    capsys.readouterr()
+    png = tmp_path / "m.png"
+    argv = ["sweep-plot", str(csv), "--x", "vehicles.gv80.speed_kmh", "-o", str(png)]
+    _refused(argv, f"{csv}: a collision map needs two swept keys (found 1)", capsys)
+    _refused(
+        ["sweep-plot", str(csv), "-o", str(csv)],
+        f"--output {csv}: the file name must end in .png",
+        capsys,
+    )
+    png_csv = tmp_path / "r.png"
+    png_csv.write_bytes(csv.read_bytes())
+    _refused(
+        ["sweep-plot", str(png_csv), "-o", str(png_csv)],
+        f"--output {png_csv}: the same file as RESULTS; give each a different name",
+        capsys,
+    )
+
+
+def test_the_sweeps_plot_is_sweep_plots_map_of_its_csv(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule: ``sweep --plot`` puts the first grid key on x and the second on y.
+
+    As ``sweep-plot`` of the CSV does by default: the same PNG bytes (the plot is
+    deterministic); the keys swapped draw another.
+    """
+    out, png, again = tmp_path / "s.csv", tmp_path / "a.png", tmp_path / "b.png"
+    grid = ["--grid", "vehicles.gv80.speed_kmh=50,60", "--grid", "vehicles.morning.speed_kmh=20,30"]
+    assert main(["sweep", "demo", *grid, "-o", str(out), "--plot", str(png), "--workers", "1"]) == 0
+    assert main(["sweep-plot", str(out), "-o", str(again)]) == 0
+    flipped = tmp_path / "c.png"
+    argv = ["sweep-plot", str(out), "-o", str(flipped)]
+    assert main([*argv, "--x", "vehicles.morning.speed_kmh", "--y", "vehicles.gv80.speed_kmh"]) == 0
+    capsys.readouterr()
+    assert png.read_bytes() == again.read_bytes() != flipped.read_bytes()
