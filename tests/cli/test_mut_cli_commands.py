@@ -103,6 +103,7 @@ def test_teach_stops_after_max_transitions_and_shows_the_states(
     )
     page = out.read_text(encoding="utf-8")
     assert "ProcState(job=1, sigma=3.0)" in page  # the processor's state after its first job
+    assert "<title>Teaching view: examples.gpt:GPT</title>" in page  # the model as given
 
 
 def test_teach_refusals_whole(

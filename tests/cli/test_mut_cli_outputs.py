@@ -55,13 +55,26 @@ def test_export_refuses_its_run_as_the_gif_and_a_bad_mp4_name(
         f"--gif {run}: the same file as RUN; give each a different name",
         capsys,
     )
+    mp4 = tmp_path / "run.mp4"  # and one named like an MP4
+    mp4.write_bytes(demo_run.read_bytes())
+    _refused(
+        ["export", str(mp4), "--mp4", str(mp4)],
+        f"--mp4 {mp4}: the same file as RUN; give each a different name",
+        capsys,
+    )
+    png = tmp_path / "a.png"
+    _refused(
+        ["export", str(demo_run), "--gif", str(png)],
+        f"--gif {png}: the file name must end in .gif",
+        capsys,
+    )
     avi = tmp_path / "a.avi"
     _refused(
         ["export", str(demo_run), "--mp4", str(avi)],
         f"--mp4 {avi}: the file name must end in .mp4",
         capsys,
     )
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.gif"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.gif", "run.mp4"]
 
 
 def test_export_needs_ffmpeg_only_for_an_mp4(
@@ -103,6 +116,8 @@ def test_replay_says_what_it_wrote_2d_and_3d(
     assert main(["replay", str(demo_run), "-o", str(tmp_path / "r0.html")]) == 0
     sizes = {p.stat().st_size for p in tmp_path.glob("r*.html")}
     assert len(sizes) == 2 and min(sizes) > 1025 * 10  # 3D embeds three.js: a different size
+    none = tmp_path / "none.json"
+    _refused(["replay", str(none)], f"run file '{none}': no such file", capsys)
     run = tmp_path / "run.html"
     run.write_bytes(demo_run.read_bytes())
     _refused(
@@ -156,6 +171,8 @@ def test_sweep_without_pyarrow_refuses_parquet(
     argv = ["sweep", "demo", *SPEEDS, "-o", str(out), "--parquet", str(pq), "--workers", "1"]
     _refused(argv, f"--parquet {pq}: needs pyarrow (pip install pyarrow)", capsys)
     assert list(tmp_path.iterdir()) == []
+    assert main([*argv[:-4], "--workers", "1"]) == 0  # no --parquet: pyarrow not needed
+    assert capsys.readouterr().out.splitlines()[-1].endswith(f"collisions; wrote {out}")
 
 
 class _StoppedProgress(devs_crash_cli.commands_sweep._Progress):
@@ -224,3 +241,19 @@ def test_the_sweeps_plot_is_sweep_plots_map_of_its_csv(
     assert main([*argv, "--x", "vehicles.morning.speed_kmh", "--y", "vehicles.gv80.speed_kmh"]) == 0
     capsys.readouterr()
     assert png.read_bytes() == again.read_bytes() != flipped.read_bytes()
+
+
+def _png_width(path: Path) -> int:
+    """The width in the PNG's IHDR chunk (bytes 16-20, big-endian)."""
+    return int.from_bytes(path.read_bytes()[16:20], "big")
+
+
+def test_plot_draws_at_the_dpi_asked(
+    tmp_path: Path, demo_run: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule: ``--dpi`` sets the pixels per inch: half the dpi, half the width (to a pixel)."""
+    assert main(["plot", str(demo_run), "-o", str(tmp_path / "a"), "--dpi", "40"]) == 0
+    assert main(["plot", str(demo_run), "-o", str(tmp_path / "b"), "--dpi", "80"]) == 0
+    capsys.readouterr()
+    small, big = (_png_width(tmp_path / d / "demo_gap.png") for d in ("a", "b"))
+    assert abs(2 * small - big) <= 1
