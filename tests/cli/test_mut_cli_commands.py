@@ -123,6 +123,9 @@ def test_teach_refusals_whole(
     for extra, message in cases:
         assert main(["teach", "examples.gpt:GPT", "-o", str(out), *extra]) == 2
         assert capsys.readouterr().err == f"devs-crash: error: {message}\n"
+    message = "--engine: unknown engine 'nope' (known: realtime, reference, simpy)"
+    assert main(["trace", "examples.gpt:GPT", "-u", "3", "-e", "nope"]) == 2
+    assert capsys.readouterr().err == f"devs-crash: error: {message}\n"
     assert main(["teach", "examples.gpt:GPT", "-u", "3", "--depth", "0", "-o", str(out)]) == 0
     assert list(tmp_path.iterdir()) == [out]
 
@@ -166,7 +169,15 @@ def test_paper_takes_both_detectors_by_name(capsys: pytest.CaptureFixture[str]) 
     assert main(["paper", "--table", "5", "--detector", "sat"]) == 0
     assert capsys.readouterr().out == default
     assert main(["paper", "--table", "5", "--detector", "paper"]) == 0
-    assert capsys.readouterr().out.splitlines()[-1] == "all 5 rows match the paper"
+    centres = capsys.readouterr().out.splitlines()
+    assert centres[-1] == "all 5 rows match the paper"
+    # the centre rule fires later than the rectangles touch (test_paper.py's
+    # test_centre_rule_never_fires_before_the_rectangles_touch): row 4 at 19.677 s, not 19.558
+    assert centres[4] == (
+        "    5   4         60   0.20            60   0.00   True  True   19.677     0.000  "
+        "gv80 3 RIGHT, morning 11 LEFT_FRONT"
+    )
+    assert default.splitlines()[4].split()[8] == "19.558"
 
 
 def test_check_xosc_prints_each_finding_then_refuses(
@@ -211,3 +222,14 @@ def test_paper_gap_must_be_a_png(tmp_path: Path, capsys: pytest.CaptureFixture[s
         f"devs-crash: error: --gap {svg}: the file name must end in .png\n"
     )
     assert list(tmp_path.iterdir()) == []
+
+
+def test_teach_one_formalism_runs_only_that_one(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule: ``-f parallel`` / ``-f classic`` run one formalism (5 and 6 instants to t = 5)."""
+    monkeypatch.chdir(ROOT)
+    out = tmp_path / "gpt.html"
+    for formalism, said in (("parallel", "Parallel DEVS: 5"), ("classic", "Classic DEVS: 6")):
+        assert main(["teach", "examples.gpt:GPT", "-u", "5", "-f", formalism, "-o", str(out)]) == 0
+        assert capsys.readouterr().out == f"wrote {out} ({said} instants)\n"

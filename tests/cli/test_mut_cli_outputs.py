@@ -257,3 +257,28 @@ def test_plot_draws_at_the_dpi_asked(
     capsys.readouterr()
     small, big = (_png_width(tmp_path / d / "demo_gap.png") for d in ("a", "b"))
     assert abs(2 * small - big) <= 1
+
+
+def test_plot_dpi_from_ten(
+    tmp_path: Path, demo_run: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule: ``--dpi`` must be >= 10: 9 is refused whole, 10 is drawn."""
+    _refused(
+        ["plot", str(demo_run), "-o", str(tmp_path), "--dpi", "9"],
+        "'--dpi' must be >= 10 (got 9)",
+        capsys,
+    )
+    assert main(["plot", str(demo_run), "-o", str(tmp_path), "--dpi", "10"]) == 0
+    assert capsys.readouterr().out == "".join(
+        f"wrote {tmp_path / f'demo_{kind}.png'}\n" for kind in ("gap", "speed", "trajectory")
+    )
+
+
+def test_replay_title_is_the_pages(
+    tmp_path: Path, demo_run: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule: ``--title`` is the page's title (with the view and the program's name)."""
+    out = tmp_path / "r.html"
+    assert main(["replay", str(demo_run), "-o", str(out), "--title", "Crash at the corner"]) == 0
+    capsys.readouterr()
+    assert "<title>Crash at the corner (2D) — devs-crash</title>" in out.read_text(encoding="utf-8")
