@@ -111,6 +111,8 @@ def reconstruct(
         raise UsageProblem(f"{case_path}: no such case file")
     if samples is not None and samples < 0:
         raise UsageProblem(f"--samples must be >= 0 (got {samples})")
+    if workers is not None and workers < 1:  # as sweep's: 0 is not "the default"
+        raise UsageProblem(f"--workers must be >= 1 (got {workers})")
     for path, option in ((output, "--output"), (run_output, "--run"), (plot, "--plot")):
         if path is not None:
             _writable(path, option)

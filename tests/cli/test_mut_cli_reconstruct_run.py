@@ -64,3 +64,31 @@ def test_reconstruct_prints_its_progress_and_fit_and_writes_three_files(
     assert validate_run_file(run) == "run file (185 frames, collision: True)"
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["p.png", "r.json", "run.json"]
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        # --workers 0 was taken as the default (two processes) before round 4; sweep refuses it
+        (["-w", "0"], "--workers must be >= 1 (got 0)"),
+        (["-w", "-3"], "--workers must be >= 1 (got -3)"),
+        (["--executor", "nope"], "--executor: unknown executor 'nope' (known: local, dask)"),
+        (["--executor", "dask"], "--executor dask needs --scheduler tcp://HOST:PORT"),
+        (["--executor", "dask", "-w", "0"], "--workers must be >= 1 (got 0)"),
+    ],
+)
+def test_reconstruct_refuses_bad_workers_and_executors_before_any_work(
+    tmp_path: Path, extra: list[str], message: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule (sweeps.executors.make_executor, the sweep's rules): exit 2, whole message, no file."""
+    argv = [
+        "reconstruct",
+        str(CASE),
+        "-o",
+        str(tmp_path / "r.json"),
+        "--run",
+        str(tmp_path / "x.json"),
+    ]
+    assert main([*argv, *extra]) == 2
+    assert capsys.readouterr().err == f"devs-crash: error: {message}\n"
+    assert list(tmp_path.iterdir()) == []
