@@ -233,3 +233,18 @@ def test_teach_one_formalism_runs_only_that_one(
     for formalism, said in (("parallel", "Parallel DEVS: 5"), ("classic", "Classic DEVS: 6")):
         assert main(["teach", "examples.gpt:GPT", "-u", "5", "-f", formalism, "-o", str(out)]) == 0
         assert capsys.readouterr().out == f"wrote {out} ({said} instants)\n"
+
+
+def test_paper_gap_figure_is_of_the_detector_asked(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule: ``--gap`` re-runs the rows with the detector asked; the same options, the same bytes.
+
+    The centre rule's collision row stops later, so its curve differs.
+    """
+    sat, again, centres = tmp_path / "s.png", tmp_path / "s2.png", tmp_path / "c.png"
+    assert main(["paper", "--table", "5", "--gap", str(sat)]) == 0
+    assert main(["paper", "--table", "5", "--gap", str(again)]) == 0
+    assert main(["paper", "--table", "5", "--gap", str(centres), "--detector", "paper"]) == 0
+    assert capsys.readouterr().out.splitlines()[-1] == f"wrote {centres}"
+    assert sat.read_bytes() == again.read_bytes() != centres.read_bytes()

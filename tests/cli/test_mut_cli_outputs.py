@@ -282,3 +282,39 @@ def test_replay_title_is_the_pages(
     assert main(["replay", str(demo_run), "-o", str(out), "--title", "Crash at the corner"]) == 0
     capsys.readouterr()
     assert "<title>Crash at the corner (2D) — devs-crash</title>" in out.read_text(encoding="utf-8")
+
+
+def test_export_needs_a_target_and_replay_an_html_name(
+    tmp_path: Path, demo_run: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule: export without --gif / --mp4, replay to a non-HTML name: exit 2, whole message."""
+    _refused(
+        ["export", str(demo_run)],
+        "export: say what to write: --gif FILE.gif and/or --mp4 FILE.mp4",
+        capsys,
+    )
+    txt = tmp_path / "r.txt"
+    _refused(
+        ["replay", str(demo_run), "-o", str(txt)],
+        f"--output {txt}: the file name must end in .html or .htm",
+        capsys,
+    )
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_trace_stops_after_max_transitions(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule: ``--max-transitions 3`` alone ends the trace after the third transition.
+
+    GPT's first three (examples/gpt.py: the generator sends its first job at t = 1): its
+    δint and the two δext the job causes (processor, transducer), after the initial states.
+    """
+    monkeypatch.chdir(ROOT)
+    assert main(["trace", "examples.gpt:GPT", "--max-transitions", "3"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    kinds = [line.split(": ", 1)[1] for line in lines if line.startswith("  gpt.")]
+    assert kinds == [
+        *("initial state", "initial state", "initial state", "internal transition (δint)"),
+        *("external transition (δext), e = 1.0", "external transition (δext), e = 1.0"),
+    ]
