@@ -197,9 +197,17 @@ def test_check_xosc_prints_each_finding_then_refuses(
     bad.write_text(text.replace('entityRef="morning"', 'entityRef="nobody"'), encoding="utf-8")
     assert main(["check-xosc", str(bad)]) == 2
     captured = capsys.readouterr()
-    lines = captured.out.splitlines()
-    assert lines and all(line.strip() and line != "None" for line in lines)
-    assert captured.err == f"devs-crash: error: {bad}: {len(lines)} finding(s)\n"
+    rule = (
+        "ERROR check_asam_xosc_reference_control_resolvable_entity_references: Entity not "
+        "declared among Entities but referred in an entityRef attribute /OpenSCENARIO/Storyboard/"
+    )
+    where = [  # the three places the demo's export names the Morning
+        "Init/Actions/Private[2]",
+        "Story/Act/ManeuverGroup/Actors/EntityRef",
+        "StopTrigger/ConditionGroup[1]/Condition/ByEntityCondition/TriggeringEntities/EntityRef[2]",
+    ]
+    assert captured.out == "".join(f"{rule}{w}\n" for w in where)
+    assert captured.err == f"devs-crash: error: {bad}: 3 finding(s)\n"
     assert main(["check-xosc", str(xosc_path)]) == 0
     assert capsys.readouterr().out == f"{xosc_path}: no issues\n"
     assert main(["check-xosc", str(tmp_path / "none.xosc")]) == 2
@@ -248,3 +256,17 @@ def test_paper_gap_figure_is_of_the_detector_asked(
     assert main(["paper", "--table", "5", "--gap", str(centres), "--detector", "paper"]) == 0
     assert capsys.readouterr().out.splitlines()[-1] == f"wrote {centres}"
     assert sat.read_bytes() == again.read_bytes() != centres.read_bytes()
+
+
+def test_ncap_runs_the_three_car_to_car_rear_tests_by_default(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """Rule (its --help): no test named runs CCRs, CCRm and CCRb, in that order.
+
+    As ``ncap ccrs ccrm ccrb`` does (9, 11 and 4 points: test_mut_commands_ncap.py's matrices).
+    """
+    assert main(["ncap", "--json"]) == 0
+    rows = capsys.readouterr().out
+    assert [r["kind"] for r in json.loads(rows)] == ["ccrs"] * 9 + ["ccrm"] * 11 + ["ccrb"] * 4
+    assert main(["ncap", "ccrs", "ccrm", "ccrb", "--json"]) == 0
+    assert capsys.readouterr().out == rows

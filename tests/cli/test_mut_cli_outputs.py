@@ -318,3 +318,30 @@ def test_trace_stops_after_max_transitions(
         *("initial state", "initial state", "initial state", "internal transition (δint)"),
         *("external transition (δext), e = 1.0", "external transition (δext), e = 1.0"),
     ]
+
+
+def test_the_inputs_and_outputs_are_named_by_option(
+    tmp_path: Path, demo_run: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule (checks.py): a missing run, a file given for a folder, a folder for a file: whole."""
+    none = tmp_path / "none.json"
+    _refused(
+        ["export", str(none), "--gif", str(tmp_path / "a.gif")],
+        f"run file '{none}': no such file",
+        capsys,
+    )
+    a_file = tmp_path / "f.txt"
+    a_file.write_text("x", encoding="utf-8")
+    _refused(
+        ["plot", str(demo_run), "-o", str(a_file)],
+        f"--output {a_file}: cannot write here: it is a file, not a folder",
+        capsys,
+    )
+    folder = tmp_path / "d"
+    folder.mkdir()
+    argv = ["sweep", "demo", *SPEEDS, "-o", str(tmp_path / "s.csv"), "--parquet", str(folder)]
+    _refused(argv, f"--parquet {folder}: is a folder; give a file name", capsys)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["d", "f.txt"]
+    htm = tmp_path / "r.htm"  # the other suffix a page may have
+    assert main(["replay", str(demo_run), "-o", str(htm)]) == 0
+    assert capsys.readouterr().out.startswith(f"wrote {htm} (")
