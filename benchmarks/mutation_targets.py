@@ -204,8 +204,12 @@ def _copy_tracked(dest: Path) -> None:
         out.parent.mkdir(parents=True, exist_ok=True)
         out.write_bytes(data)
         (dest / "mutants" / rel).unlink(missing_ok=True)
-    if (ROOT / "node_modules").is_dir() and not (dest / "node_modules").exists():
-        (dest / "node_modules").symlink_to((ROOT / "node_modules").resolve())
+    if (ROOT / "node_modules").is_dir():
+        # mutmut runs the tests in mutants/, where replay --3d looks for three.js too
+        for link in (dest / "node_modules", dest / "mutants" / "node_modules"):
+            if not link.exists():
+                link.parent.mkdir(parents=True, exist_ok=True)
+                link.symlink_to((ROOT / "node_modules").resolve())
 
 
 def mutmut_table(target: Target, modules: tuple[str, ...]) -> str:

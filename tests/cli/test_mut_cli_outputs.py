@@ -345,3 +345,36 @@ def test_the_inputs_and_outputs_are_named_by_option(
     htm = tmp_path / "r.htm"  # the other suffix a page may have
     assert main(["replay", str(demo_run), "-o", str(htm)]) == 0
     assert capsys.readouterr().out.startswith(f"wrote {htm} (")
+
+
+def test_export_dpi_from_ten(
+    tmp_path: Path, demo_run: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule: export's ``--dpi`` must be >= 10: 9 is refused whole, 10 is drawn."""
+    gif = tmp_path / "a.gif"
+    argv = ["export", str(demo_run), "--gif", str(gif), "--fps", "1"]
+    _refused([*argv, "--dpi", "9"], "'--dpi' must be >= 10 (got 9)", capsys)
+    assert main([*argv, "--dpi", "10"]) == 0
+    assert capsys.readouterr().out.startswith(f"wrote {gif} (")
+
+
+def test_import_xosc_says_each_file_it_wrote(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule: one ``wrote`` line per file, scenario first (tests/data/xosc/crossing.xosc)."""
+    crossing = ROOT / "tests" / "data" / "xosc" / "crossing.xosc"
+    assert main(["import-xosc", str(crossing), "-o", str(tmp_path)]) == 0
+    names = ("crossing.toml", "crossing_map.txt", "crossing_catalog.csv")
+    assert capsys.readouterr().out == "".join(f"wrote {tmp_path / n}\n" for n in names)
+    none = tmp_path / "none.xosc"
+    _refused(["import-xosc", str(none)], f"{none}: no such file", capsys)
+
+
+def test_a_built_in_scenario_name_is_no_input_file(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule: ``sweep demo`` reads no file named demo, so ``-o demo`` is not "the same file"."""
+    monkeypatch.chdir(tmp_path)
+    assert main(["sweep", "demo", *SPEEDS, "-o", "demo", "--workers", "1"]) == 0
+    assert capsys.readouterr().out.splitlines()[-1].endswith("collisions; wrote demo")
+    assert (tmp_path / "demo").read_text(encoding="utf-8").startswith("index,seed,vehicles.gv80.speed_kmh,collided,")
