@@ -270,3 +270,24 @@ def test_ncap_runs_the_three_car_to_car_rear_tests_by_default(
     assert [r["kind"] for r in json.loads(rows)] == ["ccrs"] * 9 + ["ccrm"] * 11 + ["ccrb"] * 4
     assert main(["ncap", "ccrs", "ccrm", "ccrb", "--json"]) == 0
     assert capsys.readouterr().out == rows
+
+
+def test_check_xosc_prints_the_xsd_errors_before_the_checkers(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Rule: the XSD's findings, then the checkers'; both kept (an attribute the schema lacks)."""
+    from coupled_models import load_scenario
+    from interop.xosc import export_scenario
+
+    scenario = load_scenario(ROOT / "coupled_models" / "scenarios" / "paper_demo.toml")
+    xosc_path, _ = export_scenario(scenario, tmp_path)
+    bad = tmp_path / "bad.xosc"
+    text = xosc_path.read_text(encoding="utf-8")
+    bad.write_text(text.replace("<Storyboard>", '<Storyboard bogus="1">', 1), encoding="utf-8")
+    assert main(["check-xosc", str(bad)]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == (
+        "XSD: /OpenSCENARIO/Storyboard: 'bogus' attribute not allowed for element\n"
+        "ERROR check_asam_xosc_xml_valid_schema: Input file does not follow its version schema\n"
+    )
+    assert captured.err.splitlines()[-1] == f"devs-crash: error: {bad}: 2 finding(s)"

@@ -65,3 +65,17 @@ def test_the_demo_is_named_paper_demo_in_messages(
     err = capsys.readouterr().err
     assert err.startswith("devs-crash: error: --grid vehicles.gv80.speed_kmh=-1: paper_demo.toml: ")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_sweep_on_a_terminal_labels_its_bar_with_the_points(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Rule: the sweep's bar reads ``sweeping N points`` (N, the grid's points: 2 here)."""
+    terminal = Terminal()
+    monkeypatch.setattr(sys, "stdout", terminal)
+    out = tmp_path / "s.csv"
+    argv = ["sweep", "demo", "--grid", "vehicles.gv80.speed_kmh=50,60", "-o", str(out)]
+    assert main([*argv, "--workers", "1"]) == 0
+    shown = terminal.getvalue()
+    assert "sweeping 2 points " in shown and "swept" not in shown
+    assert shown.endswith(f"2 points in 2 chunks (0 resumed): 1 collisions; wrote {out}\n")
