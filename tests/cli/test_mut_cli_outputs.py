@@ -341,6 +341,8 @@ def test_the_inputs_and_outputs_are_named_by_option(
     folder.mkdir()
     argv = ["sweep", "demo", *SPEEDS, "-o", str(tmp_path / "s.csv"), "--parquet", str(folder)]
     _refused(argv, f"--parquet {folder}: is a folder; give a file name", capsys)
+    argv = ["sweep", "demo", *SPEEDS, "-o", str(folder)]
+    _refused(argv, f"--output {folder}: is a folder; give a file name", capsys)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["d", "f.txt"]
     htm = tmp_path / "r.htm"  # the other suffix a page may have
     assert main(["replay", str(demo_run), "-o", str(htm)]) == 0
@@ -377,4 +379,8 @@ def test_a_built_in_scenario_name_is_no_input_file(
     monkeypatch.chdir(tmp_path)
     assert main(["sweep", "demo", *SPEEDS, "-o", "demo", "--workers", "1"]) == 0
     assert capsys.readouterr().out.splitlines()[-1].endswith("collisions; wrote demo")
-    assert (tmp_path / "demo").read_text(encoding="utf-8").startswith("index,seed,vehicles.gv80.speed_kmh,collided,")
+    assert (
+        (tmp_path / "demo")
+        .read_text(encoding="utf-8")
+        .startswith("index,seed,vehicles.gv80.speed_kmh,collided,")
+    )
