@@ -60,7 +60,9 @@ def test_reconstruct_prints_its_progress_and_fit_and_writes_three_files(
         f"wrote {report}",
         f"wrote {run} (devs-crash replay {run})",
     ]
-    validate_report(json.loads(report.read_text(encoding="utf-8")))
+    written = json.loads(report.read_text(encoding="utf-8"))
+    validate_report(written)
+    assert written["best_run"]["path"] == str(run)  # the report names the run file written
     assert validate_run_file(run) == "run file (185 frames, collision: True)"
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["p.png", "r.json", "run.json"]
@@ -75,6 +77,11 @@ def test_reconstruct_prints_its_progress_and_fit_and_writes_three_files(
         (["--executor", "nope"], "--executor: unknown executor 'nope' (known: local, dask)"),
         (["--executor", "dask"], "--executor dask needs --scheduler tcp://HOST:PORT"),
         (["--executor", "dask", "-w", "0"], "--workers must be >= 1 (got 0)"),
+        # one worker is allowed (this process): the next check speaks
+        (
+            ["-w", "1", "--executor", "nope"],
+            "--executor: unknown executor 'nope' (known: local, dask)",
+        ),
     ],
 )
 def test_reconstruct_refuses_bad_workers_and_executors_before_any_work(
