@@ -13,6 +13,8 @@ from devs_crash import atomic_write_text
 
 from .app import UsageProblem, app
 
+# Each command is a plain function registered after it with ``app.command()(f)``, not
+# decorated: mutmut never mutates a decorated function (see ``app.py``).
 __all__ = ["reconstruct"]
 
 
@@ -62,7 +64,6 @@ def _writable(path: Path, option: str) -> Path:
     return path
 
 
-@app.command()
 def reconstruct(
     case_path: Annotated[
         Path, typer.Argument(metavar="CASE.toml", help="Reconstruction case file (TOML).")
@@ -110,6 +111,8 @@ def reconstruct(
         raise UsageProblem(f"{case_path}: no such case file")
     if samples is not None and samples < 0:
         raise UsageProblem(f"--samples must be >= 0 (got {samples})")
+    if workers is not None and workers < 1:  # as sweep's: 0 is not "the default"
+        raise UsageProblem(f"--workers must be >= 1 (got {workers})")
     for path, option in ((output, "--output"), (run_output, "--run"), (plot, "--plot")):
         if path is not None:
             _writable(path, option)
@@ -133,6 +136,9 @@ def reconstruct(
         typer.echo(f"wrote {plot}")
     typer.echo(f"wrote {output}")
     typer.echo(f"wrote {run_output} (devs-crash replay {run_output})")
+
+
+app.command()(reconstruct)
 
 
 def summary(report: dict[str, Any]) -> list[str]:
