@@ -22,6 +22,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from atomic_models.physics import PathLeg
+from atomic_models.physics.along import on_one_line
 from atomic_models.physics.broadphase import SweptCircles, slot_length
 from atomic_models.physics.contact import Feature, first_contact
 from atomic_models.physics.crossing import _h_at, crossing_time
@@ -216,6 +217,7 @@ def test_a_braking_car_reaches_a_point_before_it_stops(s: float, t: float) -> No
     got = leg.time_at(s)
     assert got == pytest.approx(t, abs=1e-12)
     assert leg.s_at(got) >= s > leg.s_at(math.nextafter(got, 0.0))
+    assert leg.time_at(40.5) == INFINITY  # past the stop: never (its end speed is 0)
 
 
 # ---- draws 201-350 ----
@@ -465,6 +467,8 @@ def test_the_crossing_is_reported_once_h_has_changed_sign(
     t = crossing_time(f, lead, 4.0, cond, 0.0)
     assert t == pytest.approx((s_leader - 4.0 - threshold) / vf, rel=1e-12)
     assert _h_at(f, lead, 4.0, cond, t) < 0.0
+    # h = w gap - off - T closing, written out here (w = 1, T = 0): the gap is below 'off'
+    assert lead.s_at(t) - f.s_at(t) - 4.0 - threshold < 0.0
 
 
 def test_a_car_with_only_its_front_wheels_locked_slides_straight() -> None:
@@ -502,3 +506,20 @@ def test_a_slow_slide_still_decelerates_at_mu_g() -> None:
     run = RunOut(body, road_friction=0.7, gravity=G)
     assert run.accel_bound(0.0, 0.1) == 0.7 * G
     assert run.accel_bound(run.t_translation, 1.0) == 0.0
+
+
+# ---- draws 501-650 ----
+
+
+def test_two_legs_on_one_straight_path_are_on_one_line_and_others_not() -> None:
+    """``on_one_line``: the same two-waypoint path for both; another path, or a bent one, not."""
+    grid = load_scenario(DEMO_SCENARIO).grid()
+    a, b = _leg(0.0, 10.0, 0.0, 30.0), _leg(30.0, 5.0, 0.0, 30.0)
+    assert len(ROUTE.waypoints) == 2
+    assert on_one_line(a, b) and on_one_line(b, a)
+    other = PathLeg("car", 0.0, grid.route("south_north"), 0.0, 10.0, 0.0, 30.0)
+    assert not on_one_line(a, other) and not on_one_line(other, a)
+    turn = grid.route("west_north")  # three waypoints: a left turn
+    assert len(turn.waypoints) == 3
+    c = PathLeg("car", 0.0, turn, 0.0, 10.0, 0.0, 30.0)
+    assert not on_one_line(c, c)
