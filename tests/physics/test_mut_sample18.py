@@ -28,8 +28,9 @@ from atomic_models.physics.contact import Feature, first_contact
 from atomic_models.physics.crossing import _h_at, crossing_time
 from atomic_models.physics.dopri import _root, integrate
 from atomic_models.physics.geometry import paper_check_collision
+from atomic_models.physics.impact import ImpactError
 from atomic_models.physics.motion import Departure, FreeLeg, StaticLeg
-from atomic_models.physics.penetration import overlap, signed_distance
+from atomic_models.physics.penetration import after_contact, overlap, signed_distance
 from atomic_models.physics.planar import ACCEL_MARGIN, PlanarRunOut
 from atomic_models.physics.planar_track import SPEED_MARGIN, Trajectory, kinetic_energy
 from atomic_models.physics.rigid_body import RigidBody
@@ -523,3 +524,28 @@ def test_two_legs_on_one_straight_path_are_on_one_line_and_others_not() -> None:
     assert len(turn.waypoints) == 3
     c = PathLeg("car", 0.0, turn, 0.0, 10.0, 0.0, 30.0)
     assert not on_one_line(c, c)
+
+
+def test_a_pair_already_shallower_than_recover_has_recovered_at_once() -> None:
+    """``after_contact`` with ``recover``: 1 cm deep, recover at 2 cm: "recovered" at t0.
+
+    Its docstring: with ``recover`` the level above is -recover, and a start already past
+    a level ends the search there; without ``recover`` that pair is still in contact.
+    """
+    assert after_contact(lambda t: -0.01, 1.0, 2.0, 3.0, 1e-3, 0.05, recover=0.02) == (
+        "recovered",
+        2.0,
+    )
+    assert after_contact(lambda t: -0.01, 0.0, 2.0, 3.0, 1e-3, 0.05) is None
+
+
+def test_a_walker_faster_than_the_car_behind_is_not_hit() -> None:
+    """Car northbound at 1 m/s, walker ahead northbound at 2 m/s: closing -1 m/s, refused whole."""
+    car = RigidBody(1500.0, 2500.0, (0.0, 0.0), (0.0, 1.0), 0.0, 0.0)
+    walker = RigidBody(75.0, 5.0, (0.0, 2.0), (0.0, 2.0), 0.0, 0.0)
+    with pytest.raises(ImpactError) as err:
+        point_mass_impact(car, walker, (0.0, 1.0))
+    assert str(err.value) == (
+        "point_mass_impact: bodies are not approaching (closing speed along the normal "
+        "must be > 0, got -1.0 m/s)"
+    )
