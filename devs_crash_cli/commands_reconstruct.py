@@ -111,13 +111,12 @@ def reconstruct(
         raise UsageProblem(f"{case_path}: no such case file")
     if samples is not None and samples < 0:
         raise UsageProblem(f"--samples must be >= 0 (got {samples})")
-    if workers is not None and workers < 1:  # as sweep's: 0 is not "the default"
-        raise UsageProblem(f"--workers must be >= 1 (got {workers})")
     for path, option in ((output, "--output"), (run_output, "--run"), (plot, "--plot")):
         if path is not None:
             _writable(path, option)
     case = load_case(case_path)
-    n = workers or min(2, os.cpu_count() or 1)
+    # None is the default; 0 or less goes on to make_executor, which refuses it as sweep's
+    n = min(2, os.cpu_count() or 1) if workers is None else workers
     try:
         ex = make_executor(executor, n if executor == "local" else workers, scheduler)
     except SweepError as exc:
