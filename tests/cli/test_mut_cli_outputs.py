@@ -35,6 +35,29 @@ def _refused(argv: list[str], message: str, capsys: pytest.CaptureFixture[str]) 
     assert capsys.readouterr().err == f"devs-crash: error: {message}\n"
 
 
+def _refuses_itself_as_output(
+    command: str,
+    source: Path,
+    copy: Path,
+    flag: str,
+    role: str,
+    capsys: pytest.CaptureFixture[str],
+    option: str = "",
+) -> None:
+    """Rule (checks.distinct): an input given again as the output is refused.
+
+    ``source`` is copied to ``copy``, which is then both the input and ``flag``'s output:
+    exit 2, and the message names the option (``option``, the long name of a short
+    ``flag``), the file and the input's role.
+    """
+    copy.write_bytes(source.read_bytes())
+    _refused(
+        [command, str(copy), flag, str(copy)],
+        f"{option or flag} {copy}: the same file as {role}; give each a different name",
+        capsys,
+    )
+
+
 def test_plot_and_validate_name_a_missing_run_file(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -48,20 +71,9 @@ def test_export_refuses_its_run_as_the_gif_and_a_bad_mp4_name(
     tmp_path: Path, demo_run: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """Rule (checks.distinct, output_file): an output may not be the input; names by option."""
-    run = tmp_path / "run.gif"  # a run file named like a GIF
-    run.write_bytes(demo_run.read_bytes())
-    _refused(
-        ["export", str(run), "--gif", str(run)],
-        f"--gif {run}: the same file as RUN; give each a different name",
-        capsys,
-    )
-    mp4 = tmp_path / "run.mp4"  # and one named like an MP4
-    mp4.write_bytes(demo_run.read_bytes())
-    _refused(
-        ["export", str(mp4), "--mp4", str(mp4)],
-        f"--mp4 {mp4}: the same file as RUN; give each a different name",
-        capsys,
-    )
+    # a run file named like a GIF, and one named like an MP4
+    _refuses_itself_as_output("export", demo_run, tmp_path / "run.gif", "--gif", "RUN", capsys)
+    _refuses_itself_as_output("export", demo_run, tmp_path / "run.mp4", "--mp4", "RUN", capsys)
     png = tmp_path / "a.png"
     _refused(
         ["export", str(demo_run), "--gif", str(png)],
@@ -118,12 +130,8 @@ def test_replay_says_what_it_wrote_2d_and_3d(
     assert len(sizes) == 2 and min(sizes) > 1025 * 10  # 3D embeds three.js: a different size
     none = tmp_path / "none.json"
     _refused(["replay", str(none)], f"run file '{none}': no such file", capsys)
-    run = tmp_path / "run.html"
-    run.write_bytes(demo_run.read_bytes())
-    _refused(
-        ["replay", str(run), "-o", str(run)],
-        f"--output {run}: the same file as RUN_FILE; give each a different name",
-        capsys,
+    _refuses_itself_as_output(
+        "replay", demo_run, tmp_path / "run.html", "-o", "RUN_FILE", capsys, "--output"
     )
 
 
@@ -215,12 +223,8 @@ def test_sweep_plot_needs_both_keys_of_a_one_key_sweep(
         f"--output {csv}: the file name must end in .png",
         capsys,
     )
-    png_csv = tmp_path / "r.png"
-    png_csv.write_bytes(csv.read_bytes())
-    _refused(
-        ["sweep-plot", str(png_csv), "-o", str(png_csv)],
-        f"--output {png_csv}: the same file as RESULTS; give each a different name",
-        capsys,
+    _refuses_itself_as_output(
+        "sweep-plot", csv, tmp_path / "r.png", "-o", "RESULTS", capsys, "--output"
     )
 
 

@@ -72,17 +72,29 @@ class Corner:
 
 
 @attrs.frozen
-class Parked:
-    """A 4 m x 2 m box at rest at (10, 0)."""
+class Box:
+    """A rectangle sliding at a constant velocity without turning (pose = p0 + v t).
 
-    length: float = 4.0
-    width: float = 2.0
+    ``bound`` is its speed bound, by default its true speed; a larger one is still true.
+    """
+
+    length: float
+    width: float
+    x0: float
+    y0: float
+    heading: float
+    vx: float = 0.0
+    bound: float | None = None
 
     def pose_at(self, t: float) -> tuple[float, float, float]:
-        return (10.0, 0.0, 90.0)
+        return (self.x0 + self.vx * t, self.y0, self.heading)
 
     def speed_bound(self, t0: float, t1: float) -> float:
-        return 0.0
+        return abs(self.vx) if self.bound is None else self.bound
+
+
+PARKED = Box(4.0, 2.0, 10.0, 0.0, 90.0)
+"""A 4 m x 2 m box at rest at (10, 0), where ``Corner`` jumps to."""
 
 
 @pytest.mark.parametrize("t1", [1.0, 1.5])
@@ -93,10 +105,10 @@ def test_a_jump_at_the_last_instant_searched_is_a_contact_there(t1: float) -> No
     own instant is tested just after it (``first_contact``'s docstring: jumps in (t0, t1]),
     which is what finds this contact, even when the jump is the search's last instant.
     """
-    found = first_contact(Corner(1.0), Parked(), 0.0, t1, jumps=[1.0])
+    found = first_contact(Corner(1.0), PARKED, 0.0, t1, jumps=[1.0])
     assert found is not None
     assert found.t == 1.0 and found.t_touch == 1.0
-    assert first_contact(Corner(1.0), Parked(), 0.0, math.nextafter(1.0, 0.0), jumps=[1.0]) is None
+    assert first_contact(Corner(1.0), PARKED, 0.0, math.nextafter(1.0, 0.0), jumps=[1.0]) is None
 
 
 def test_a_jump_into_contact_is_reported_at_the_jump_with_a_loose_bound_before_it() -> None:
@@ -106,7 +118,7 @@ def test_a_jump_into_contact_is_reported_at_the_jump_with_a_loose_bound_before_i
     window up to the float just before 1 s; the overlap the jump makes is still reported at
     1.0, its first instant, not inside the last window before it.
     """
-    found = first_contact(Corner(1.0, bound=20000.0), Parked(), 0.0, 1.5, jumps=[1.0])
+    found = first_contact(Corner(1.0, bound=20000.0), PARKED, 0.0, 1.5, jumps=[1.0])
     assert found is not None
     assert (found.t, found.t_touch) == (1.0, 1.0)
 
@@ -361,42 +373,11 @@ def test_a_graze_a_tenth_of_tol_long_inside_a_window_is_found() -> None:
     ends, and its bisection must find the touch inside (``first_contact``'s docstring: only a
     touch shorter than about tol / 16 may be missed).
     """
-
-    @attrs.frozen
-    class East:
-        length: float = 2.0
-        width: float = 2.0
-
-        def pose_at(self, t: float) -> tuple[float, float, float]:
-            return (-40.0 + 40.0 * t, 1.999, 0.0)
-
-        def speed_bound(self, t0: float, t1: float) -> float:
-            return 50.0
-
-    @attrs.frozen
-    class Still:
-        length: float = 2.0
-        width: float = 2.0
-
-        def pose_at(self, t: float) -> tuple[float, float, float]:
-            return (0.0, 0.0, 0.0)
-
-        def speed_bound(self, t0: float, t1: float) -> float:
-            return 0.0
-
-    found = first_contact(East(), Still(), 0.0, 10.0, tol=1.0)
+    east = Box(2.0, 2.0, -40.0, 1.999, 0.0, vx=40.0, bound=50.0)
+    found = first_contact(east, Box(2.0, 2.0, 0.0, 0.0, 0.0), 0.0, 10.0, tol=1.0)
     assert found is not None
     assert found.t <= 0.95 <= found.t_touch <= 1.05
     assert found.t_touch - found.t <= 1.0
-
-
-def _box(length: float, width: float, x: float, y: float, heading: float) -> Parked:
-    @attrs.frozen
-    class Box(Parked):
-        def pose_at(self, t: float) -> tuple[float, float, float]:
-            return (x, y, heading)
-
-    return Box(length, width)
 
 
 @pytest.mark.parametrize("side", ["front", "flank"])
@@ -415,8 +396,8 @@ def test_a_turned_cars_corner_in_the_other_is_a_vertex_of_the_first(side: str) -
         width, x, y = 2.5, -0.25 * k, 2.0 - 0.01 + 2.25 * k
     else:
         width, x, y = 1.5, 1.0 - 1e-10 + 1.75 * k, 0.25 * k
-    a = _box(2.0, width, x, y, 45.0)
-    found = first_contact(a, _box(4.0, 2.0, 0.0, 0.0, 0.0), 0.0, 1.0)
+    a = Box(2.0, width, x, y, 45.0)
+    found = first_contact(a, Box(4.0, 2.0, 0.0, 0.0, 0.0), 0.0, 1.0)
     assert found is not None and found.t == 0.0
     assert (found.feature_a, found.feature_b) == (Feature.VERTEX, Feature.EDGE)
 
